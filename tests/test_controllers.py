@@ -19,8 +19,8 @@ from hypothesis import strategies as st
 
 from rotorlab.config import read_toml
 from rotorlab.control.design import DEFAULT_Q, default_r, hover_lqr_gain, hover_wrench_linearisation
+from rotorlab.dynamics.api import wrench_to_speed
 from rotorlab.layout import G_LQR
-from rotorlab.motor import wrench_to_speed
 from rotorlab.rotation import euler_to_rotation
 from rotorlab.scenario import load_scenario, parse_scenario
 from rotorlab.simulate import simulate

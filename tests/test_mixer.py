@@ -9,8 +9,8 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
+from rotorlab.dynamics.api import wrench_to_speed
 from rotorlab.mixer import allocation_matrix, inverse_allocation, to_frd
-from rotorlab.motor import wrench_to_speed
 from rotorlab.scenario import parse_scenario
 from rotorlab.simulate import simulate
 from rotorlab.vehicle import load_vehicle, parse_vehicle

@@ -7,28 +7,17 @@ import math
 import numpy as np
 import pytest
 
-from rotorlab.layout import (
-    MODEL_BODY,
-    MODEL_HOVER_LINEAR,
-    MODEL_HYBRID,
-    MODEL_IDS,
-    MODEL_QUATERNION,
-    MODEL_SIMPLIFIED,
-    ND,
-    NX,
-    S_ATT,
-    S_RATE,
-    S_ROTOR,
-    S_VEL,
-)
-from rotorlab.models import from_canonical, state_derivative
-from rotorlab.motor import throttle_to_speed
+from rotorlab.dynamics.api import state_derivative, throttle_to_speed
+from rotorlab.dynamics.registry import MODEL_NAMES
+from rotorlab.layout import ND, S_ATT, S_RATE, S_ROTOR, S_VEL
 from rotorlab.rotation import euler_to_rotation
 from rotorlab.scenario import parse_scenario
+from rotorlab.simulate import model_state as from_canonical
 from rotorlab.simulate import simulate
 from rotorlab.vehicle import load_vehicle, parse_vehicle
 
 RPM = 2.0 * math.pi / 60.0
+MODEL_BODY, MODEL_HYBRID, MODEL_SIMPLIFIED, MODEL_HOVER_LINEAR, MODEL_QUATERNION = MODEL_NAMES
 
 # an asymmetric "+" vehicle (Jxx != Jyy != Jzz) so that every term of eq 37 shows
 M, G = 1.1, 9.81
@@ -56,11 +45,9 @@ VEH_DRAG = parse_vehicle(_vehicle_dict(drag=dict(zip(("k1", "k2", "k3", "k4", "k
                                                      strict=True))), "asym-drag.toml")
 
 
-def _deriv(model: int, x: np.ndarray, p: np.ndarray, dist: np.ndarray | None = None) -> np.ndarray:
-    out = np.zeros(NX)
+def _deriv(model: str, x: np.ndarray, p: np.ndarray, dist: np.ndarray | None = None) -> np.ndarray:
     cmd = np.ascontiguousarray(x[S_ROTOR:S_ROTOR + 4])
-    state_derivative(model, x, cmd, p, np.zeros(ND) if dist is None else dist, out)
-    return out
+    return state_derivative(model, x, cmd, p, np.zeros(ND) if dist is None else dist)
 
 
 def _random_state(rng, scale=1.0):
@@ -261,11 +248,11 @@ def test_gyroscopic_sign_conserves_total_angular_momentum():
 # --------------------------------------------------------------------------- drag
 
 
-@pytest.mark.parametrize("model", list(MODEL_IDS))
+@pytest.mark.parametrize("model", list(MODEL_NAMES))
 @pytest.mark.parametrize("eps", [1e-2, 1e-3])
 def test_drag_reduces_to_eq52_near_hover(model, eps):
     """Near hover the drag part of every model is lecture eq 52 (corrected), to O(eps^2)."""
-    mid = MODEL_IDS[model]
+    mid = model
     rng = np.random.default_rng(7)
     c = np.zeros(12)
     c[3:6] = eps * rng.uniform(-1, 1, 3)

@@ -14,15 +14,17 @@ import numpy as np
 import pytest
 
 from rotorlab.config import read_toml
-from rotorlab.layout import D_WIND_W, MODEL_IDS, ND, NX, S_VEL
-from rotorlab.models import from_canonical, state_derivative, uses_world_velocity
+from rotorlab.dynamics.api import state_derivative
+from rotorlab.dynamics.registry import MODEL_NAMES, MODELS
+from rotorlab.layout import D_WIND_W, ND, S_VEL
 from rotorlab.rotation import euler_to_rotation
 from rotorlab.scenario import parse_scenario
+from rotorlab.simulate import model_state as from_canonical
 from rotorlab.simulate import simulate
 from rotorlab.vehicle import parse_vehicle, preset_path
 
 ROOT = Path(__file__).resolve().parents[1]
-MODELS = tuple(MODEL_IDS)  # body, hybrid, simplified, hover-linear, quaternion
+MODEL_LIST = MODEL_NAMES  # body, hybrid, simplified, hover-linear, quaternion
 DRAG_VEHICLE = ROOT / "examples" / "quadsim_drag.toml"  # quadsim-plus, k1 = k2 = 0.1, k3 = 0.15
 
 #: large, unequal coefficients so that the time constants m / k are ~1 s and differ per axis
@@ -39,14 +41,14 @@ def _draggy_vehicle_data(k=K) -> dict:
 # ------------------------------------------------------------------ the drag force itself
 
 
-@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("model", MODEL_LIST)
 def test_drag_force_is_minus_k_times_the_air_relative_velocity(model: str) -> None:
     """Rotors stopped and no rates: the only forces are gravity and drag, so
     m (a_w + g e_z) must equal -diag(k) (V_w - wind) for any attitude, velocity and wind
     (level attitude for the hover-linear model, which takes R = I)."""
     v = parse_vehicle(_draggy_vehicle_data(), "draggy.toml")
     p = v.to_params(drag=True)
-    mid = MODEL_IDS[model]
+    mid = model
     rng = np.random.default_rng(11)
     k = np.array(K)
     for _ in range(20):
@@ -58,16 +60,15 @@ def test_drag_force_is_minus_k_times_the_air_relative_velocity(model: str) -> No
         x = from_canonical(mid, c, np.zeros(4))
         dist = np.zeros(ND)
         dist[D_WIND_W : D_WIND_W + 3] = wind
-        out = np.zeros(NX)
-        state_derivative(mid, x, np.zeros(4), p, dist, out)
-        a_w = out[S_VEL : S_VEL + 3] if uses_world_velocity(mid) else R @ out[S_VEL : S_VEL + 3]
+        out = state_derivative(mid, x, np.zeros(4), p, dist)
+        a_w = out[S_VEL : S_VEL + 3] if MODELS[mid].world_velocity else R @ out[S_VEL : S_VEL + 3]
         force = v.mass_kg * (a_w + np.array([0.0, 0.0, v.gravity_m_s2]))
         np.testing.assert_allclose(force, -k * (v_w - wind), rtol=1e-12, atol=1e-12)
         # in still air moving with the wind there is no drag at all
         c_still = c.copy()
         c_still[6:9] = R.T @ wind
-        state_derivative(mid, from_canonical(mid, c_still, np.zeros(4)), np.zeros(4), p, dist, out)
-        a_w = out[S_VEL : S_VEL + 3] if uses_world_velocity(mid) else R @ out[S_VEL : S_VEL + 3]
+        out = state_derivative(mid, from_canonical(mid, c_still, np.zeros(4)), np.zeros(4), p, dist)
+        a_w = out[S_VEL : S_VEL + 3] if MODELS[mid].world_velocity else R @ out[S_VEL : S_VEL + 3]
         np.testing.assert_allclose(a_w, [0.0, 0.0, -v.gravity_m_s2], rtol=0, atol=1e-12)
 
 
@@ -75,7 +76,7 @@ def test_drag_force_is_minus_k_times_the_air_relative_velocity(model: str) -> No
 
 
 @pytest.mark.parametrize("wind", [(2.0, -1.5, 0.0), (0.0, 0.0, 0.6)], ids=["horizontal", "vertical"])
-@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("model", MODEL_LIST)
 def test_weight_balanced_vehicle_drifts_to_the_wind_velocity(model: str, wind) -> None:
     """Rotors held at the hover speed (thrust = weight exactly, no torque), level, at rest,
     in a constant wind: each axis relaxes as V = w (1 - exp(-k t / m)) and the vehicle ends
@@ -147,7 +148,7 @@ WINDY = {
 }
 
 
-@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("model", MODEL_LIST)
 def test_without_drag_the_wind_has_no_effect(model: str) -> None:
     _, calm = _hover(DRAG_VEHICLE, None, drag=False, model=model, duration=3.0, dt=0.005)
     _, windy = _hover(DRAG_VEHICLE, WINDY, drag=False, model=model, duration=3.0, dt=0.005)

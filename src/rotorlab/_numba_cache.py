@@ -5,21 +5,27 @@ function it calls (in another module) does. rotorlab's kernel calls across modul
 the cache lives in a directory keyed by a hash of the whole package's source: any change
 anywhere gives a fresh cache, and an unchanged install reuses its compiled code.
 Set NUMBA_CACHE_DIR to choose the place yourself.
+
+``import rotorlab`` does not import numba (it costs a third of a second): :func:`configure`
+sets the folder at once when numba is already imported, and otherwise right after numba's
+own import finishes, which is before any rotorlab module can decorate a kernel with it.
 """
 
 from __future__ import annotations
 
-import hashlib
 import os
-import shutil
-import time
-from pathlib import Path
+import sys
 
 STALE_AFTER_S = 86400.0
+
+_configured = False
 
 
 def source_hash() -> str:
     """A short hash of every .py file of the package (names and contents)."""
+    import hashlib
+    from pathlib import Path
+
     root = Path(__file__).parent
     h = hashlib.sha1()
     for f in sorted(root.rglob("*.py")):
@@ -29,10 +35,26 @@ def source_hash() -> str:
 
 
 def configure() -> None:
-    """Point numba's cache at ``$XDG_CACHE_HOME/rotorlab/numba-<hash>`` (once, at import)."""
-    if os.environ.get("NUMBA_CACHE_DIR"):
+    """Point numba's cache at ``$XDG_CACHE_HOME/rotorlab/numba-<hash>``.
+
+    Idempotent and cheap (numba is not imported here): with numba already imported the
+    folder is set now, otherwise as soon as numba's import completes.
+    """
+    global _configured
+    if _configured or os.environ.get("NUMBA_CACHE_DIR"):
         return
-    import numba
+    _configured = True
+    numba = sys.modules.get("numba")
+    if numba is not None:
+        _set_cache_dir(numba)
+    else:
+        sys.meta_path.insert(0, _AfterNumbaImport())
+
+
+def _set_cache_dir(numba) -> None:
+    import shutil
+    import time
+    from pathlib import Path
 
     base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "rotorlab"
     target = base / f"numba-{source_hash()}"
@@ -46,3 +68,36 @@ def configure() -> None:
     except OSError:
         return  # unwritable home: numba falls back to compiling each run
     numba.config.CACHE_DIR = str(target)
+
+
+class _AfterNumbaImport:
+    """A meta path finder for ``numba`` alone: it finds numba with the other finders and
+    sets the cache folder once numba's module has run (its ``config`` then complete, no
+    ``@njit(cache=True)`` of rotorlab run yet), then leaves ``sys.meta_path``. A spec
+    only looked up (``importlib.util.find_spec``) and never loaded changes nothing."""
+
+    def find_spec(self, fullname, path, target=None):
+        if fullname != "numba":
+            return None
+        spec = None
+        for finder in sys.meta_path:
+            find = getattr(finder, "find_spec", None)
+            if finder is not self and find is not None:
+                if (spec := find(fullname, path, target)) is not None:
+                    break
+        loader = getattr(spec, "loader", None)
+        run = getattr(loader, "exec_module", None)
+        if run is None or "exec_module" in getattr(loader, "__dict__", {"exec_module": run}):
+            return spec  # not found, or an unusual loader: numba keeps its default cache
+
+        def exec_module(module) -> None:
+            try:
+                run(module)
+            finally:
+                del loader.exec_module  # the loader's own method again
+            if self in sys.meta_path:
+                sys.meta_path.remove(self)
+            _set_cache_dir(module)
+
+        loader.exec_module = exec_module
+        return spec

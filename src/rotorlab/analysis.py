@@ -14,28 +14,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .control import control_update
-from .integrators import TABLEAUS, rk_step
-from .kernel import control_buffers
-from .layout import (
-    ACTUATION_IDS,
-    CONTROLLER_IDS,
-    G_CAS_VEL,
-    G_KI,
-    G_LOOP,
-    MODEL_IDS,
-    MODEL_QUATERNION,
-    NC,
-    ND,
-    NR,
-    NX,
-    P_TAU,
-    S_ATT,
-    S_ROTOR,
-)
-from .models import from_canonical, to_canonical
+from .layout import G_CAS_VEL, G_KI, G_LOOP, NC, NR, NX, P_TAU, S_ATT, S_ROTOR
 from .scenario import Scenario
-from .simulate import prepare
+from .sim.one_vehicle import OneVehicle
+from .simulate import model_state, prepare
 
 
 def hover_trim(scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
@@ -52,8 +34,8 @@ def hover_trim(scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
     return c, ref
 
 
-def _kept_slots(model: int, instantaneous_motors: bool) -> list[int]:
-    keep = [i for i in range(NX) if not (model != MODEL_QUATERNION and i == S_ATT + 3)]
+def _kept_slots(model: str, instantaneous_motors: bool) -> list[int]:
+    keep = [i for i in range(NX) if not (model != "quaternion" and i == S_ATT + 3)]
     if instantaneous_motors:
         keep = [i for i in keep if not S_ROTOR <= i < S_ROTOR + 4]
     return keep
@@ -79,34 +61,24 @@ def closed_loop_poles(scenario: Scenario, eps: float = 1e-6) -> np.ndarray:
     if scenario.controller == "none":
         raise ValueError("closed-loop poles need a controller")
     sc = scenario if scenario.model != "quaternion" else scenario.replace(model="body")
-    model = MODEL_IDS[sc.model]
     prep = prepare(sc)
     p = prep.params
-    tab = TABLEAUS["rk4" if sc.integrator == "adaptive" else sc.integrator]
     c_trim, ref = hover_trim(sc)
-    om0 = np.full(4, sc.vehicle.hover_speed_rad_s)
-    x_trim = from_canonical(model, c_trim, om0)
-    controller = CONTROLLER_IDS[sc.controller]
-    actuation = ACTUATION_IDS[sc.actuation]
+    x_trim = model_state(sc.model, c_trim, np.full(4, sc.vehicle.hover_speed_rad_s))
+    integrator = "rk4" if sc.integrator == "adaptive" else sc.integrator
+    veh = OneVehicle(sc.model, sc.controller, sc.actuation, integrator, x_trim, p, prep.gains)
     dt_ctrl = sc.dt_s * sc.ctrl_every
-    dist = np.zeros(ND)
-    k_buf = np.zeros((tab.B.shape[0], NX))
-    x_tmp = np.zeros(NX)
 
     def step(z: np.ndarray) -> np.ndarray:
-        x = z[:NX].copy()
-        integ = z[NX:].copy()
-        c, _, om, thr, req, att, sat = control_buffers()
-        to_canonical(model, x, c)
-        control_update(controller, actuation, c, ref, prep.gains, integ, p, dt_ctrl, om, thr, req, att, sat)
-        if p[P_TAU] <= 0.0:
-            x[S_ROTOR : S_ROTOR + 4] = om
+        veh.x[:, 0] = z[:NX]
+        veh.integ[:] = z[NX:]
+        veh.control(ref, dt_ctrl)
         for _ in range(sc.ctrl_every):
-            rk_step(model, x, om, p, dist, sc.dt_s, tab.A, tab.B, k_buf, x_tmp)
-        return np.concatenate([x, integ])
+            veh.plant_step(sc.dt_s)
+        return np.concatenate([veh.x[:, 0], veh.integ])
 
     z0 = np.concatenate([x_trim, np.zeros(4)])
-    keep = _kept_slots(model, p[P_TAU] <= 0.0) + [NX + i for i in _used_integrators(sc)]
+    keep = _kept_slots(sc.model, p[P_TAU] <= 0.0) + [NX + i for i in _used_integrators(sc)]
     n = len(keep)
     J = np.empty((n, n))
     for col, j in enumerate(keep):

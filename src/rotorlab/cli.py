@@ -183,10 +183,11 @@ def run(
 ):
     """Fly a scenario: write result.csv, result16.csv, vehicle.json and plots, print a summary."""
     from .scenario import load_scenario
-    from .simulate import simulate
 
     sc = load_scenario(scenario)
     _out_dir(out)
+    from .simulate import simulate
+
     result = simulate(sc)
     files = _write_outputs(result, out, plots)
     if animate:
@@ -207,14 +208,14 @@ def compare_models(
     out: Annotated[Path, typer.Option("--out", "-o", help="output directory")] = Path("out/compare"),
 ):
     """Fly the same inputs through every model; overlay plot and deviation table."""
-    from .compare import compare_models as run_compare
-    from .plots import plot_comparison
-
     _out_dir(out)
+    from .compare import compare_models as run_compare
+
     results, deviations = run_compare(scenario)
     for name, r in results.items():
         r.to_csv(out / f"result_{name}.csv")
     from .io import write_vehicle_json
+    from .plots import plot_comparison
 
     write_vehicle_json(next(iter(results.values())).scenario.vehicle, out / "vehicle.json")
     plot_comparison(results, out / "compare.png")
@@ -286,7 +287,6 @@ def sweep(
     import time
 
     from .sweep import connect, load_sweep, metric_names, summarize, write_tables
-    from .sweep_plots import plot_sweep
 
     sw = load_sweep(sweep_file)
     client = connect(scheduler) if scheduler is not None else None  # before the progress bar
@@ -298,6 +298,8 @@ def sweep(
             client.close()
     files = write_tables(rows, out, sw.seed)
     if plots:
+        from .sweep_plots import plot_sweep
+
         files += plot_sweep(rows, sw.parameter_names, metric_names(rows, sw), out)
     summary = summarize(rows)
     seed = f", seed {sw.seed}" if sw.seed is not None else ""
@@ -353,14 +355,14 @@ def linearize(
     inputs: Annotated[str, typer.Option(help="rotor (Omega_i) | wrench (U1..U4)")] = "wrench",
 ):
     """Linearise the scenario's model at hover: A, B, open-loop eigenvalues, closed-loop poles."""
-    from .analysis import closed_loop_poles
-    from .linearize import state_space
-    from .scenario import load_scenario
-
     if method not in ("central", "complex-step"):
         raise InputError(f"--method: got {method!r}, expected 'central' or 'complex-step'", value=method)
     if inputs not in ("rotor", "wrench"):
         raise InputError(f"--inputs: got {inputs!r}, expected 'rotor' or 'wrench'", value=inputs)
+    from .analysis import closed_loop_poles
+    from .linearize import state_space  # python-control, imported here only
+    from .scenario import load_scenario
+
     sc = load_scenario(scenario)
     model = "body" if sc.model == "quaternion" else sc.model
     sys = state_space(sc.vehicle, model, inputs=inputs, method=method)
@@ -442,10 +444,10 @@ def tune_command(
     ] = None,
 ):
     """Tune controller gains for the least ITAE under tilt and saturation limits; write the tuned scenario."""
-    from . import tune as tuning
     from .scenario import load_scenario
 
     sc = load_scenario(scenario)
+    from . import tune as tuning
 
     def report(g) -> None:
         err_console.print(

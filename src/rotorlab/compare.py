@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .models import MODEL_NAMES
+from .dynamics.registry import MODEL_NAMES
 from .result import Result
 from .scenario import load_scenario
 from .simulate import simulate

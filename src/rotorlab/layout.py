@@ -2,7 +2,8 @@
 
 The kernel steps a batch of N vehicles held in plain float64 arrays; these constants
 name every slot so that no code indexes by a bare number. Module-level ints are
-compile-time constants to numba.
+compile-time constants to numba. Models and controllers are listed in their registries
+(rotorlab.dynamics.registry, rotorlab.control.registry).
 
 State (N, NX), the same width for every model so that one kernel serves them all:
 
@@ -32,21 +33,6 @@ NX = 17
 
 # canonical output state (12): x y z phi theta psi u v w p q r
 NC = 12
-
-# --- model ids --------------------------------------------------------------------
-MODEL_BODY = 0
-MODEL_HYBRID = 1
-MODEL_SIMPLIFIED = 2
-MODEL_HOVER_LINEAR = 3
-MODEL_QUATERNION = 4
-
-MODEL_IDS = {
-    "body": MODEL_BODY,
-    "hybrid": MODEL_HYBRID,
-    "simplified": MODEL_SIMPLIFIED,
-    "hover-linear": MODEL_HOVER_LINEAR,
-    "quaternion": MODEL_QUATERNION,
-}
 
 # --- vehicle parameters (N, NP) ---------------------------------------------------
 P_MASS = 0  # kg
@@ -78,32 +64,7 @@ D_TORQUE_B = 6  # torque in body axes [N m], 3 columns
 D_WIND_W = 9  # wind velocity in world axes [m/s], 3 columns (drag acts on air-relative velocity)
 ND = 12
 
-# --- controllers -----------------------------------------------------------------
-CTRL_NONE = 0  # commands go straight to the actuation stage
-CTRL_QUADSIM_PID = 1  # attitude + altitude PID in % throttle (Quad-Sim)
-CTRL_CANAL_PD = 2  # attitude + altitude PD in torque form with hover feed-forward
-CTRL_QUADSIM_POSITION = 3  # position PD (body-frame error) over the Quad-Sim PID
-CTRL_LQR = 4  # LQR on the hover linearisation, wrench output
-CTRL_SE3 = 5  # geometric tracking on SE(3) (Lee, Leok, McClamroch 2010), wrench output
-CTRL_CASCADE = 6  # position -> velocity -> attitude -> rate, limits at every level
-
-CONTROLLER_IDS = {
-    "none": CTRL_NONE,
-    "quadsim-pid": CTRL_QUADSIM_PID,
-    "canal-pd": CTRL_CANAL_PD,
-    "quadsim-position": CTRL_QUADSIM_POSITION,
-    "lqr": CTRL_LQR,
-    "se3": CTRL_SE3,
-    "cascade": CTRL_CASCADE,
-}
-
-# actuation modes: what the four numbers reaching the motors are
-ACT_THROTTLE = 0  # % throttle per motor, through the Quad-Sim chain
-ACT_SPEED = 1  # rotor speed commands rad/s per motor
-ACT_WRENCH = 2  # U1 [N], U2..U4 [N m] through the inverse mixer
-
-ACTUATION_IDS = {"throttle": ACT_THROTTLE, "speed": ACT_SPEED, "wrench": ACT_WRENCH}
-
+# --- controller gains -----------------------------------------------------------
 # gains (N, NG): per loop (roll, pitch, yaw, altitude) kp, ki, kd, integrator limit
 G_LOOP = 0  # loop l occupies G_LOOP + 4 l .. + 3
 G_KP = 0

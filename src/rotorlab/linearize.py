@@ -6,8 +6,8 @@ where c is the **canonical** 12-state of :mod:`rotorlab.result`
 the four rotor speeds [rad/s], whatever coordinates the chosen model integrates in.
 
 How: the canonical state is turned into the model's own state
-(:func:`rotorlab.models.from_canonical`), the model's derivative is evaluated
-(:func:`rotorlab.models.state_derivative`), and that derivative is mapped exactly
+(:func:`rotorlab.dynamics.coordinates.from_canonical`), the model's derivative is evaluated
+(:func:`rotorlab.dynamics.api.state_derivative`), and that derivative is mapped exactly
 (no second finite difference) to the time derivative of the canonical state:
 
 - position: the models all store world position, so X_dot is taken as it is;
@@ -31,11 +31,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from .layout import MODEL_IDS, MODEL_QUATERNION, NC, ND, NX, S_ATT, S_POS, S_RATE, S_VEL
-from .models import from_canonical, state_derivative, uses_euler_rates, uses_world_velocity
+from .dynamics.registry import MODELS, ModelEntry, model_entry
+from .layout import NC, S_ATT, S_POS, S_RATE, S_VEL
 from .rotation import euler_rate_matrix, euler_rate_matrix_inverse, euler_to_rotation
 
-__all__ = ["canonical_derivative", "input_names", "jacobians", "state_names", "state_space"]
+__all__ = [
+    "canonical_derivative", "input_names", "jacobians", "state_names", "state_space",
+    "state_space_matrices",
+]  # fmt: skip
 
 #: the canonical state, in order (units: m, rad, m/s body, rad/s body)
 state_names: tuple[str, ...] = ("x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r")
@@ -43,12 +46,14 @@ state_names: tuple[str, ...] = ("x", "y", "z", "phi", "theta", "psi", "u", "v", 
 input_names: tuple[str, ...] = ("omega1", "omega2", "omega3", "omega4")
 
 
-def _model_id(model: str | int) -> int:
+def _entry(model: str | int) -> ModelEntry:
     if isinstance(model, str):
-        if model not in MODEL_IDS:
-            raise ValueError(f"model: got {model!r}, expected one of {', '.join(MODEL_IDS)}")
-        return MODEL_IDS[model]
-    return int(model)
+        return model_entry(model)
+    for e in MODELS.values():
+        if e.id == int(model):
+            return e
+    ids = ", ".join(str(e.id) for e in MODELS.values())
+    raise ValueError(f"model: got id {model!r}, expected one of {ids}")
 
 
 def canonical_derivative(
@@ -59,28 +64,32 @@ def canonical_derivative(
     rotor_speed (4,) [rad/s] held (instantaneous motors); params (NP,) from
     :meth:`rotorlab.vehicle.Vehicle.to_params`; no disturbance.
     """
-    mid = _model_id(model)
+    from .dynamics.api import state_derivative
+    from .dynamics.coordinates import from_canonical
+
+    e = _entry(model)
     dtype = np.result_type(np.asarray(c).dtype, np.asarray(rotor_speed).dtype, float)
     c = np.ascontiguousarray(c, dtype=dtype)
     om = np.ascontiguousarray(rotor_speed, dtype=dtype)
-    x = from_canonical(mid, c, om)
-    f = np.zeros(NX, dtype=dtype)
-    state_derivative(mid, x, om, np.ascontiguousarray(params, dtype=float), np.zeros(ND), f)
+    x = from_canonical(
+        c, om, quaternion=e.quaternion, world_velocity=e.world_velocity, euler_rates=e.euler_rates
+    )
+    f = state_derivative(e.name, x, om, params)
     phi, theta, psi = c[3], c[4], c[5]
     v_b = c[6:9]
     w_b = c[9:12]
     out = np.empty(NC, dtype=dtype)
     out[0:3] = f[S_POS : S_POS + 3]
-    if mid == MODEL_QUATERNION:
+    if e.quaternion:
         out[3:6] = euler_rate_matrix(phi, theta) @ w_b
     else:
         out[3:6] = f[S_ATT : S_ATT + 3]
-    if uses_world_velocity(mid):
+    if e.world_velocity:
         R = euler_to_rotation(phi, theta, psi)
         out[6:9] = R.T @ f[S_VEL : S_VEL + 3] - np.cross(w_b, v_b)
     else:
         out[6:9] = f[S_VEL : S_VEL + 3]
-    if uses_euler_rates(mid):
+    if e.euler_rates:
         theta_dot = x[S_RATE : S_RATE + 3]
         theta_dd = f[S_RATE : S_RATE + 3]
         cf, sf = np.cos(phi), np.sin(phi)
@@ -110,7 +119,7 @@ def jacobians(
 
     Args:
         vehicle: a :class:`rotorlab.vehicle.Vehicle`.
-        model: a model name of :data:`rotorlab.layout.MODEL_IDS` ("body", "hybrid",
+        model: a model name of :data:`rotorlab.dynamics.registry.MODELS` ("body", "hybrid",
             "simplified", "hover-linear", "quaternion").
         x_trim: (12,) canonical trim state (x y z [m], phi theta psi [rad], u v w [m/s,
             body], p q r [rad/s, body]); default: at rest, level, at the origin.
@@ -159,6 +168,32 @@ def jacobians(
     return A, B
 
 
+def state_space_matrices(
+    vehicle,
+    model: str = "body",
+    *,
+    inputs: str = "rotor",
+    method: str = "central",
+    x_trim: np.ndarray | None = None,
+    rotor_trim: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
+    """A (12, 12), B (12, 4) and the input names of :func:`state_space`, as plain arrays
+    (no python-control).
+
+    inputs: "rotor" (Omega_1..4 [rad/s]) or "wrench" (U1 [N], U2..U4 [N m] through the
+    inverse mixer at the trim speeds).
+    """
+    A, B = jacobians(vehicle, model, x_trim, rotor_trim, method=method)
+    names_in = input_names
+    if inputs == "wrench":
+        om = np.full(4, vehicle.hover_speed_rad_s) if rotor_trim is None else np.asarray(rotor_trim)
+        B = B @ (vehicle.mixer_inverse / (2.0 * om[:, None]))
+        names_in = ("U1", "U2", "U3", "U4")
+    elif inputs != "rotor":
+        raise ValueError(f"inputs: got {inputs!r}, expected 'rotor' or 'wrench'")
+    return A, B, names_in
+
+
 def state_space(
     vehicle,
     model: str = "body",
@@ -173,16 +208,11 @@ def state_space(
     inputs: "rotor" (Omega_1..4 [rad/s]) or "wrench" (U1 [N], U2..U4 [N m] through the
     inverse mixer at the trim speeds). Outputs are the twelve states.
     """
-    import control
+    A, B, names_in = state_space_matrices(
+        vehicle, model, inputs=inputs, method=method, x_trim=x_trim, rotor_trim=rotor_trim
+    )
+    import control  # analysis output only: 1.5 s to import
 
-    A, B = jacobians(vehicle, model, x_trim, rotor_trim, method=method)
-    names_in = input_names
-    if inputs == "wrench":
-        om = np.full(4, vehicle.hover_speed_rad_s) if rotor_trim is None else np.asarray(rotor_trim)
-        B = B @ (vehicle.mixer_inverse / (2.0 * om[:, None]))
-        names_in = ("U1", "U2", "U3", "U4")
-    elif inputs != "rotor":
-        raise ValueError(f"inputs: got {inputs!r}, expected 'rotor' or 'wrench'")
     return control.ss(
         A, B, np.eye(NC), np.zeros((NC, 4)), states=list(state_names), inputs=list(names_in),
         outputs=list(state_names), name=f"{vehicle.name}-{model}",

@@ -17,11 +17,11 @@ from typing import Any
 
 import numpy as np
 
+from .dynamics.api import wrench_to_speed
+from .dynamics.registry import MODEL_NAMES
 from .inertia import point_mass_inertia
-from .layout import MODEL_IDS
 from .linearize import jacobians
 from .mixer import to_frd
-from .motor import wrench_to_speed
 from .result import Result
 from .rotation import euler_to_rotation
 from .scenario import Scenario, parse_scenario
@@ -179,7 +179,7 @@ def hover_drift() -> OracleResult:
     parts = []
     for name in PRESETS:
         per = 0.0
-        for model in MODEL_IDS:
+        for model in MODEL_NAMES:
             r = _ok_run(_speed_scenario(name, model=model, duration_s=10.0))
             per = max(per, float(np.max(np.abs(r.position_w - r.position_w[0]))))
         parts.append(f"{name} {per:.2e} m")
@@ -199,7 +199,7 @@ def free_fall() -> OracleResult:
     """Oracle 2: rotors off from rest, z = z0 - g t^2/2 (RK4 is exact on a parabola)."""
     worst = 0.0
     parts = []
-    for model in MODEL_IDS:
+    for model in MODEL_NAMES:
         sc = _speed_scenario("quadsim-plus", model=model, duration_s=10.0, commands=_OFF,
                              initial={"z_m": 100.0, "rotor_speed": "off"})
         r = _ok_run(sc)
@@ -505,7 +505,7 @@ def mixer_round_trip() -> OracleResult:
     return _result(
         "mixer-round-trip",
         "max |A Omega^2 - U| per row (scaled by the row's size at hover) with Omega from "
-        "rotorlab.motor.wrench_to_speed(U), random unsaturated U on every preset; passes when <= "
+        "rotorlab.dynamics.api.wrench_to_speed(U), random unsaturated U on every preset; passes when <= "
         "tolerance",
         worst, 1e-12, f"{n} wrenches, {saturated} saturation flags (expected 0)",
         passed=saturated == 0,

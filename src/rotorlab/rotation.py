@@ -5,16 +5,15 @@ World frame z up, body frame x forward / y left / z up. ZYX Euler angles
 to world. Quaternions are scalar-first ``[q0, q1, q2, q3]`` and describe the same R.
 NED / FRD is a conversion at the edges (:func:`enu_flu_to_ned_frd_matrix`).
 
-Every function here is numba-compiled and callable from Python or from the kernel.
+Plain numpy, no compiled code (the kernel has its own, in rotorlab.dynamics); the
+functions take the dtype of their arguments (complex for complex-step differentiation).
 """
 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 
-@njit(cache=True)
 def euler_rotation_entries(phi: float, theta: float, psi: float):
     """The nine entries of R (row-major tuple) for ZYX Euler angles in radians.
 
@@ -30,13 +29,11 @@ def euler_rotation_entries(phi: float, theta: float, psi: float):
     )  # fmt: skip
 
 
-@njit(cache=True)
 def euler_to_rotation(phi: float, theta: float, psi: float) -> np.ndarray:
     """R (3, 3) mapping body vectors to world for ZYX Euler angles in radians."""
     return np.array(euler_rotation_entries(phi, theta, psi)).reshape(3, 3)
 
 
-@njit(cache=True)
 def euler_rate_matrix(phi: float, theta: float) -> np.ndarray:
     """T (3, 3) with Theta_dot = T omega_b (lecture eq 7); singular at theta = +-90 deg.
 
@@ -51,7 +48,6 @@ def euler_rate_matrix(phi: float, theta: float) -> np.ndarray:
     )
 
 
-@njit(cache=True)
 def euler_rate_matrix_inverse(phi: float, theta: float) -> np.ndarray:
     """T^-1 (3, 3) with omega_b = T^-1 Theta_dot; defined at every attitude."""
     cf, sf = np.cos(phi), np.sin(phi)
@@ -63,7 +59,6 @@ def euler_rate_matrix_inverse(phi: float, theta: float) -> np.ndarray:
     )
 
 
-@njit(cache=True)
 def quaternion_rotation_entries(q0: float, q1: float, q2: float, q3: float):
     """The nine entries of R (row-major tuple) of a scalar-first quaternion, normalised."""
     n = np.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
@@ -75,13 +70,11 @@ def quaternion_rotation_entries(q0: float, q1: float, q2: float, q3: float):
     )  # fmt: skip
 
 
-@njit(cache=True)
 def quaternion_to_rotation(q: np.ndarray) -> np.ndarray:
     """R (3, 3) from a scalar-first quaternion (4,), normalised on the way."""
     return np.array(quaternion_rotation_entries(q[0], q[1], q[2], q[3])).reshape(3, 3)
 
 
-@njit(cache=True)
 def euler_to_quaternion(phi: float, theta: float, psi: float) -> np.ndarray:
     """Scalar-first unit quaternion (4,) of the ZYX Euler angles, q0 >= 0."""
     cf, sf = np.cos(phi / 2), np.sin(phi / 2)
@@ -95,14 +88,12 @@ def euler_to_quaternion(phi: float, theta: float, psi: float) -> np.ndarray:
     return np.array((sign * q0, sign * q1, sign * q2, sign * q3))
 
 
-@njit(cache=True)
 def quaternion_to_euler(q: np.ndarray) -> np.ndarray:
     """ZYX Euler angles (3,) [phi, theta, psi] in radians of a quaternion (4,)."""
     R = quaternion_to_rotation(q)
     return rotation_to_euler(R)
 
 
-@njit(cache=True)
 def rotation_to_euler(R: np.ndarray) -> np.ndarray:
     """ZYX Euler angles (3,) of a rotation matrix; theta in [-pi/2, pi/2]."""
     out = np.empty(3)
@@ -117,7 +108,6 @@ def rotation_to_euler(R: np.ndarray) -> np.ndarray:
     return out
 
 
-@njit(cache=True)
 def quaternion_rate(q: np.ndarray, omega_b: np.ndarray) -> np.ndarray:
     """q_dot (4,) = 1/2 q (x) [0, omega_b] for a body-rate vector (3,) in rad/s."""
     w, x, y, z = q[0], q[1], q[2], q[3]

@@ -20,14 +20,10 @@ from pydantic import Field, ValidationError, field_validator, model_validator
 
 from . import units
 from .config import StrictModel, read_toml, validate, validation_to_input_error
+from .control.registry import CONTROLLER_NAMES, POSITION_CONTROLLERS, controller_entry
+from .dynamics.registry import MODEL_NAMES
 from .errors import InputError
 from .layout import (
-    ACT_SPEED,
-    ACT_THROTTLE,
-    ACT_WRENCH,
-    ACTUATION_IDS,
-    CONTROLLER_IDS,
-    CTRL_NONE,
     G_CAS_AMAX,
     G_CAS_ATT,
     G_CAS_POS,
@@ -48,7 +44,6 @@ from .layout import (
     G_SE3_KW,
     G_SE3_KX,
     G_TILT,
-    MODEL_IDS,
     NG,
 )
 from .signals import Constant, Signal, Table, parse_signal
@@ -88,16 +83,10 @@ CHANNELS: dict[str, tuple[tuple[str, str, dict[str, float]], ...]] = {
 _KEY = re.compile(r"^([A-Za-z]+[0-9]?)_(.+)$")
 
 
-POSITION_CONTROLLERS = ("quadsim-position", "lqr", "se3", "cascade")
-
-
-def command_set(controller: int, actuation: int) -> str:
-    """Which CHANNELS entry the commands of a controller / actuation use."""
-    if controller in {CONTROLLER_IDS[n] for n in POSITION_CONTROLLERS}:
-        return "position"
-    if controller != CTRL_NONE:
-        return "attitude"
-    return {ACT_THROTTLE: "throttle", ACT_SPEED: "speed", ACT_WRENCH: "wrench"}[actuation]
+def command_set(controller: str, actuation: str) -> str:
+    """Which CHANNELS entry the commands of a controller / actuation use (the registry's
+    command set; the open loop's commands are those of its actuation)."""
+    return controller_entry(controller).command_set or actuation
 
 
 # ----------------------------------------------------------------- schema
@@ -172,7 +161,7 @@ class CascadeSpec(StrictModel):
 
 
 class ControllerSpec(StrictModel):
-    type: Literal["none", "quadsim-pid", "canal-pd", "quadsim-position", "lqr", "se3", "cascade"] = "none"
+    type: Literal[CONTROLLER_NAMES] = "none"  # the registry (rotorlab.control.registry)
     actuation: Literal["throttle", "speed", "wrench"] | None = None
     rate_hz: float | None = Field(default=None, gt=0)
     hover: float | Literal["auto"] = "auto"
@@ -335,8 +324,8 @@ class ScenarioFile(StrictModel):
     @field_validator("model")
     @classmethod
     def _model(cls, v):
-        if v not in MODEL_IDS:
-            raise ValueError("one of " + ", ".join(MODEL_IDS))
+        if v not in MODEL_NAMES:
+            raise ValueError("one of " + ", ".join(MODEL_NAMES))
         return v
 
     @field_validator("dt_s", "duration_s")
@@ -637,13 +626,8 @@ def parse_scenario(data: dict[str, Any], source: str, base_dir: Path | None = No
         vehicle = load_vehicle(spec.vehicle if spec.vehicle in PRESETS else vpath)
 
     ctrl = spec.controller
-    controller_id = CONTROLLER_IDS[ctrl.type]
-    if ctrl.type == "none":
-        actuation = ctrl.actuation or "throttle"
-    elif ctrl.type in ("canal-pd", "lqr", "se3", "cascade"):
-        actuation = "wrench"
-    else:
-        actuation = "throttle"
+    entry = controller_entry(ctrl.type)
+    actuation = entry.actuation or ctrl.actuation or "throttle"
     if actuation == "throttle" and not vehicle.has_throttle_map:
         if ctrl.type != "none":
             raise _err(
@@ -705,7 +689,7 @@ def parse_scenario(data: dict[str, Any], source: str, base_dir: Path | None = No
     else:
         rotor0 = np.full(4, vehicle.hover_speed_rad_s)
 
-    cset = command_set(controller_id, ACTUATION_IDS[actuation])
+    cset = command_set(ctrl.type, actuation)
     trajectory = _trajectory(spec, cset, source)
     commands, commanded = _command_signals(spec, cset, vehicle, x0, source, trajectory)
     return Scenario(
@@ -732,8 +716,7 @@ def parse_scenario(data: dict[str, Any], source: str, base_dir: Path | None = No
         disturbance=_disturbances(spec.disturbance, source),
         record_every=spec.output.every,
         description=spec.description,
-        desaturation=ctrl.desaturation
-        or ("attitude-priority" if ctrl.type in ("lqr", "se3", "cascade") else "clip"),
+        desaturation=ctrl.desaturation or entry.desaturation,
         trajectory=trajectory,
         wind=_wind(spec, source),
         raw=data,

@@ -10,14 +10,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .integrators import TABLEAUS
-from .kernel import run_batch
+from .dynamics.coordinates import from_canonical
+from .dynamics.registry import model_entry
 from .layout import (
-    ACTUATION_IDS,
-    CONTROLLER_IDS,
     D_WIND_W,
-    MODEL_IDS,
-    NC,
     ND,
     NR,
     R_ACC,
@@ -31,10 +27,10 @@ from .layout import (
     STATUS_OK,
     STATUS_SINGULAR,
 )
-from .models import from_canonical
 from .result import Result
 from .scenario import Scenario
 from .signals import sample_channels
+from .sim.outputs import Outputs, allocate_outputs
 
 
 @dataclass(frozen=True, eq=False)
@@ -72,10 +68,18 @@ def reference_channels(scenario: Scenario, t: np.ndarray) -> np.ndarray:
     return refs
 
 
+def model_state(model: str, c: np.ndarray, rotor_speeds: np.ndarray) -> np.ndarray:
+    """The state row (NX,) of model ``model`` from a canonical state (12,) and rotor
+    speeds (4,) [rad/s] (complex in, complex out)."""
+    e = model_entry(model)
+    return from_canonical(
+        c, rotor_speeds, quaternion=e.quaternion, world_velocity=e.world_velocity, euler_rates=e.euler_rates
+    )
+
+
 def prepare(scenario: Scenario) -> Prepared:
     """Sample the scenario's signals and pack its parameters for the kernel."""
-    model = MODEL_IDS[scenario.model]
-    x0 = from_canonical(model, scenario.x0, scenario.rotor0_rad_s)
+    x0 = model_state(scenario.model, scenario.x0, scenario.rotor0_rad_s)
     params = scenario.vehicle.to_params(
         drag=scenario.drag, gyroscopic=scenario.gyroscopic, ground=scenario.ground,
         desaturation=scenario.desaturation,
@@ -92,33 +96,17 @@ def prepare(scenario: Scenario) -> Prepared:
     return Prepared(x0, params, scenario.gains.copy(), refs, dist)
 
 
-def allocate_outputs(n: int, n_rows: int, n_steps: int) -> dict[str, np.ndarray]:
-    """The kernel's output arrays for n vehicles and n_rows output rows."""
-    return {
-        "state": np.full((n, n_rows, NC), np.nan),
-        "rotor": np.full((n, n_rows, 4), np.nan),
-        "rotor_cmd": np.full((n, n_rows, 4), np.nan),
-        "throttle": np.full((n, n_rows, 4), np.nan),
-        "request": np.full((n, n_rows, 4), np.nan),
-        "att_ref": np.full((n, n_rows, 4), np.nan),
-        "wrench": np.full((n, n_rows, 4), np.nan),
-        "saturated": np.zeros((n, n_rows, 4), dtype=np.uint8),
-        "status": np.zeros(n, dtype=np.int64),
-        "n_rec": np.zeros(n, dtype=np.int64),
-        "stop_step": np.full(n, n_steps, dtype=np.int64),
-    }
-
-
-def run_prepared(scenario: Scenario, rows: list[Prepared]) -> dict[str, np.ndarray]:
+def run_prepared(scenario: Scenario, rows: list[Prepared]) -> Outputs:
     """Fly prepared rows (all sharing ``scenario``'s model, controller, steps) in one batch.
 
-    Returns the kernel outputs, each (N, R, ...) with status (N,) and n_rec (N,).
+    Returns the kernel outputs (rotorlab.sim.outputs.Outputs), each (N, R, ...).
     """
+    from .sim.codegen import kernel_module
+
     n = len(rows)
     n_steps = scenario.n_steps
     rec = scenario.record_every
     n_rows = n_steps // rec + 1
-    tab = TABLEAUS[scenario.integrator]
     refs = _stack_shared([r.refs for r in rows])
     # a constant disturbance (T = 1) spreads over the steps of a batch that has others
     n_t = max(r.dist.shape[0] for r in rows)
@@ -127,12 +115,8 @@ def run_prepared(scenario: Scenario, rows: list[Prepared]) -> dict[str, np.ndarr
     )
     gains = _stack_shared([r.gains for r in rows])
     out = allocate_outputs(n, n_rows, n_steps)
-    run_batch(
-        MODEL_IDS[scenario.model],
-        CONTROLLER_IDS[scenario.controller],
-        ACTUATION_IDS[scenario.actuation],
-        tab.A,
-        tab.B,
+    kernel = kernel_module(scenario.model, scenario.controller, scenario.actuation, scenario.integrator)
+    kernel.run(
         np.ascontiguousarray(np.stack([r.x0 for r in rows])),
         np.ascontiguousarray(np.stack([r.params for r in rows])),
         gains,
@@ -142,17 +126,7 @@ def run_prepared(scenario: Scenario, rows: list[Prepared]) -> dict[str, np.ndarr
         int(n_steps),
         int(scenario.ctrl_every),
         int(rec),
-        out["state"],
-        out["rotor"],
-        out["rotor_cmd"],
-        out["throttle"],
-        out["request"],
-        out["att_ref"],
-        out["wrench"],
-        out["saturated"],
-        out["status"],
-        out["n_rec"],
-        out["stop_step"],
+        out,
     )
     return out
 
@@ -165,14 +139,14 @@ def _stack_shared(arrays: list[np.ndarray]) -> np.ndarray:
     return np.ascontiguousarray(np.stack(arrays))
 
 
-def result_from_outputs(scenario: Scenario, out: dict[str, np.ndarray], i: int) -> Result:
+def result_from_outputs(scenario: Scenario, out: Outputs, i: int) -> Result:
     """The Result of row ``i`` of a batch output, truncated where that vehicle stopped."""
-    n = int(out["n_rec"][i])
+    n = int(out.n_rec[i])
     t = np.arange(n) * scenario.dt_s * scenario.record_every
-    status = int(out["status"][i])
+    status = int(out.status[i])
     message = ""
     if status != STATUS_OK:
-        t_stop = int(out["stop_step"][i]) * scenario.dt_s
+        t_stop = int(out.stop_step[i]) * scenario.dt_s
         message = (
             f"stopped at t = {t_stop:.4g} s: "
             + {STATUS_DIVERGED: "the state became non-finite (the simulation diverged)",
@@ -185,13 +159,13 @@ def result_from_outputs(scenario: Scenario, out: dict[str, np.ndarray], i: int) 
     refs = reference_channels(scenario, (steps // scenario.ctrl_every) * scenario.control_period_s)
     # a batch of one hands over its arrays; rows of a larger batch are copied out so
     # that a Result never keeps the whole batch alive
-    own = out["state"].shape[0] > 1
+    own = out.state.shape[0] > 1
 
     def take(key: str) -> np.ndarray:
-        view = out[key][i, :n]
+        view = getattr(out, key)[i, :n]
         return view.copy() if own else view
 
-    uses_throttle = n > 0 and not np.isnan(out["throttle"][i, 0, 0])
+    uses_throttle = n > 0 and not np.isnan(out.throttle[i, 0, 0])
     return Result(
         scenario=scenario,
         t=t,
@@ -202,7 +176,7 @@ def result_from_outputs(scenario: Scenario, out: dict[str, np.ndarray], i: int) 
         request=take("request"),
         inner_ref=take("att_ref"),
         wrench=take("wrench"),
-        saturated=out["saturated"][i, :n].astype(bool),
+        saturated=out.saturated[i, :n].astype(bool),
         commands={f"{nm}": refs[:, j] for j, nm in enumerate(names)},
         status=STATUS_NAMES[status],
         message=message,

@@ -1,5 +1,5 @@
-"""Closed loops: Quad-Sim PID, Canal PD, Quad-Sim position loop, one dispatch."""
+"""The closed loops, one module per controller, listed in :mod:`rotorlab.control.registry`.
 
-from .dispatch import control_update
-
-__all__ = ["control_update"]
+Each controller module holds one compiled block function ``update``; ``design`` computes
+gains (LQR). Importing this package imports no compiled code.
+"""

@@ -4,14 +4,17 @@ position P (+ velocity feed-forward) -> velocity command, limited horizontally a
 vertically; velocity PI (+ acceleration feed-forward) -> acceleration command, its
 horizontal part limited; acceleration -> thrust and roll/pitch references (tilt
 limited) in yaw-aligned axes; attitude P -> body-rate command, limited; rate P ->
-torque J (k (rate* - rate)) + rate x J rate.
+torque J (k (rate* - rate)) + rate x J rate. References: x*, y*, psi*, z*, velocity
+and acceleration feed-forward (world). Output: a wrench. Lane j's velocity integrals are
+INTEG[4 j .. 4 j + 2].
 """
 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from ..dynamics.common import inline
+from ..dynamics.jit import block_jit
 from ..layout import (
     G_CAS_AMAX,
     G_CAS_ATT,
@@ -27,11 +30,10 @@ from ..layout import (
     R_ACC,
     R_VEL,
 )
-from .pid import wrap_angle
-from .vectors import clip, world_velocity
+from .pid import clip, world_velocity, wrap_angle
 
 
-@njit(cache=True)
+@inline
 def _limit_norm2(x, y, lim):
     n = np.sqrt(x * x + y * y)
     if n > lim and n > 0.0:
@@ -39,60 +41,68 @@ def _limit_norm2(x, y, lim):
     return x, y
 
 
-@njit(cache=True)
-def cascade_wrench(c, ref, gains, integ, p, dt, wrench_out, att_ref_out):
-    """Wrench (4,) [N, N m] of the cascade; ``integ[0:3]`` hold the velocity integrals."""
-    m = p[P_MASS]
-    g = p[P_G]
-    vx, vy, vz = world_velocity(c)
-    # position -> velocity
-    vcx = gains[G_CAS_POS] * (ref[0] - c[0]) + ref[R_VEL]
-    vcy = gains[G_CAS_POS] * (ref[1] - c[1]) + ref[R_VEL + 1]
-    vcz = gains[G_CAS_POS + 1] * (ref[3] - c[2]) + ref[R_VEL + 2]
-    vcx, vcy = _limit_norm2(vcx, vcy, gains[G_CAS_VMAX])
-    vcz = clip(vcz, gains[G_CAS_VMAX + 1])
-    # velocity -> acceleration (PI, integrators clamped to what the limit allows)
-    errs = (vcx - vx, vcy - vy, vcz - vz)
-    kp = (gains[G_CAS_VEL], gains[G_CAS_VEL], gains[G_CAS_VEL + 2])
-    ki = (gains[G_CAS_VEL + 1], gains[G_CAS_VEL + 1], gains[G_CAS_VEL + 3])
-    amax = gains[G_CAS_AMAX]
+@block_jit
+def update(C, REF, G, INTEG, P, dt, REQ, ATT):
+    """One controller update of a block (arguments as rotorlab.control.quadsim_pid.update);
+    writes REQ (4, L) the wrench U1 [N], U2..U4 [N m]."""
     acc = np.empty(3)
-    i_x, i_y, i_z = integ[0], integ[1], integ[2]
-    for k in range(3):
-        if ki[k] > 0.0:
-            integ[k] = clip(integ[k] + errs[k] * dt, amax / ki[k])
-        acc[k] = kp[k] * errs[k] + ki[k] * integ[k] + ref[R_ACC + k]
-    if acc[2] < -0.9 * g:  # never ask for less than 10 % of hover thrust
-        acc[2] = -0.9 * g
-        integ[2] = i_z  # and do not integrate while held there
-    # the thrust direction tilts by atan(|a_xy| / (g + a_z)): limiting |a_xy| to
-    # (g + a_z) tan(max_tilt) limits the total tilt, not each Euler angle on its own
-    a_lim = min(amax, (g + acc[2]) * np.tan(gains[G_TILT]))
-    if acc[0] * acc[0] + acc[1] * acc[1] > a_lim * a_lim:
-        integ[0], integ[1] = i_x, i_y  # conditional integration: no wind-up while limited
-    acc[0], acc[1] = _limit_norm2(acc[0], acc[1], a_lim)
-    # acceleration -> tilt references in yaw-aligned axes, thrust
-    psi_ref = ref[2]
-    cp, sp = np.cos(c[5]), np.sin(c[5])
-    a_fwd = cp * acc[0] + sp * acc[1]
-    a_left = -sp * acc[0] + cp * acc[1]
-    tilt = gains[G_TILT]
-    theta_d = clip(np.arctan2(a_fwd, g + acc[2]), tilt)
-    phi_d = clip(np.arctan2(-a_left * np.cos(theta_d), g + acc[2]), tilt)
-    cos_tilt = max(np.cos(c[3]) * np.cos(c[4]), 0.2)
-    wrench_out[0] = m * (g + acc[2]) / cos_tilt
-    # attitude -> body-rate commands -> torques
-    e_att = (phi_d - c[3], theta_d - c[4], wrap_angle(psi_ref - c[5]))
-    J = p[P_J : P_J + 9].reshape(3, 3)
-    w = c[9:12]
     dw = np.empty(3)
-    for k in range(3):
-        rate_cmd = clip(gains[G_CAS_ATT + k] * e_att[k], gains[G_CAS_RATE_MAX + k])
-        dw[k] = gains[G_CAS_RATE_KP + k] * (rate_cmd - w[k])
-    tau = J @ dw + np.cross(w, J @ w)
-    for k in range(3):
-        wrench_out[1 + k] = tau[k]
-    att_ref_out[0] = phi_d
-    att_ref_out[1] = theta_d
-    att_ref_out[2] = psi_ref
-    att_ref_out[3] = ref[3]
+    for j in range(C.shape[1]):
+        m = P[P_MASS, j]
+        g = P[P_G, j]
+        vx, vy, vz = world_velocity(C, j)
+        # position -> velocity
+        vcx = G[G_CAS_POS, j] * (REF[0, j] - C[0, j]) + REF[R_VEL, j]
+        vcy = G[G_CAS_POS, j] * (REF[1, j] - C[1, j]) + REF[R_VEL + 1, j]
+        vcz = G[G_CAS_POS + 1, j] * (REF[3, j] - C[2, j]) + REF[R_VEL + 2, j]
+        vcx, vcy = _limit_norm2(vcx, vcy, G[G_CAS_VMAX, j])
+        vcz = clip(vcz, G[G_CAS_VMAX + 1, j])
+        # velocity -> acceleration (PI, integrators clamped to what the limit allows)
+        errs = (vcx - vx, vcy - vy, vcz - vz)
+        kp = (G[G_CAS_VEL, j], G[G_CAS_VEL, j], G[G_CAS_VEL + 2, j])
+        ki = (G[G_CAS_VEL + 1, j], G[G_CAS_VEL + 1, j], G[G_CAS_VEL + 3, j])
+        amax = G[G_CAS_AMAX, j]
+        i_x, i_y, i_z = INTEG[4 * j], INTEG[4 * j + 1], INTEG[4 * j + 2]
+        for k in range(3):
+            if ki[k] > 0.0:
+                INTEG[4 * j + k] = clip(INTEG[4 * j + k] + errs[k] * dt, amax / ki[k])
+            acc[k] = kp[k] * errs[k] + ki[k] * INTEG[4 * j + k] + REF[R_ACC + k, j]
+        if acc[2] < -0.9 * g:  # never ask for less than 10 % of hover thrust
+            acc[2] = -0.9 * g
+            INTEG[4 * j + 2] = i_z  # and do not integrate while held there
+        # the thrust direction tilts by atan(|a_xy| / (g + a_z)): limiting |a_xy| to
+        # (g + a_z) tan(max_tilt) limits the total tilt, not each Euler angle on its own
+        a_lim = min(amax, (g + acc[2]) * np.tan(G[G_TILT, j]))
+        if acc[0] * acc[0] + acc[1] * acc[1] > a_lim * a_lim:
+            INTEG[4 * j], INTEG[4 * j + 1] = i_x, i_y  # conditional integration while limited
+        acc[0], acc[1] = _limit_norm2(acc[0], acc[1], a_lim)
+        # acceleration -> tilt references in yaw-aligned axes, thrust
+        psi_ref = REF[2, j]
+        cp, sp = np.cos(C[5, j]), np.sin(C[5, j])
+        a_fwd = cp * acc[0] + sp * acc[1]
+        a_left = -sp * acc[0] + cp * acc[1]
+        tilt = G[G_TILT, j]
+        theta_d = clip(np.arctan2(a_fwd, g + acc[2]), tilt)
+        phi_d = clip(np.arctan2(-a_left * np.cos(theta_d), g + acc[2]), tilt)
+        cos_tilt = max(np.cos(C[3, j]) * np.cos(C[4, j]), 0.2)
+        REQ[0, j] = m * (g + acc[2]) / cos_tilt
+        # attitude -> body-rate commands -> torques
+        e_att = (phi_d - C[3, j], theta_d - C[4, j], wrap_angle(psi_ref - C[5, j]))
+        w = (C[9, j], C[10, j], C[11, j])
+        for k in range(3):
+            rate_cmd = clip(G[G_CAS_ATT + k, j] * e_att[k], G[G_CAS_RATE_MAX + k, j])
+            dw[k] = G[G_CAS_RATE_KP + k, j] * (rate_cmd - w[k])
+        k0 = P_J
+        jwx = P[k0, j] * w[0] + P[k0 + 1, j] * w[1] + P[k0 + 2, j] * w[2]
+        jwy = P[k0 + 3, j] * w[0] + P[k0 + 4, j] * w[1] + P[k0 + 5, j] * w[2]
+        jwz = P[k0 + 6, j] * w[0] + P[k0 + 7, j] * w[1] + P[k0 + 8, j] * w[2]
+        jdx = P[k0, j] * dw[0] + P[k0 + 1, j] * dw[1] + P[k0 + 2, j] * dw[2]
+        jdy = P[k0 + 3, j] * dw[0] + P[k0 + 4, j] * dw[1] + P[k0 + 5, j] * dw[2]
+        jdz = P[k0 + 6, j] * dw[0] + P[k0 + 7, j] * dw[1] + P[k0 + 8, j] * dw[2]
+        REQ[1, j] = jdx + (w[1] * jwz - w[2] * jwy)
+        REQ[2, j] = jdy + (w[2] * jwx - w[0] * jwz)
+        REQ[3, j] = jdz + (w[0] * jwy - w[1] * jwx)
+        ATT[0, j] = phi_d
+        ATT[1, j] = theta_d
+        ATT[2, j] = psi_ref
+        ATT[3, j] = REF[3, j]

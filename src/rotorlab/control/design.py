@@ -1,4 +1,4 @@
-"""Controller design outside the kernel: LQR on the hover linearisation (python-control).
+"""Controller design outside the kernel: LQR on the hover linearisation (scipy's CARE).
 
 The plant is the model linearised at hover (rotorlab.linearize) with the wrench
 U = [U1 N, U2..U4 N m] as input (rotor speeds through the inverse mixer, motors taken
@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..linearize import state_space
+from ..linearize import state_space_matrices
 from ..vehicle import Vehicle
 
 #: default LQR weights, Bryson's rule: 1 / (acceptable deviation)^2
@@ -19,8 +19,8 @@ DEFAULT_Q = (1.0, 1.0, 4.0, 10.0, 10.0, 4.0, 0.5, 0.5, 1.0, 0.2, 0.2, 0.1)
 
 def hover_wrench_linearisation(vehicle: Vehicle, model: str = "body") -> tuple[np.ndarray, np.ndarray]:
     """A (12, 12), B (12, 4) at hover with the wrench as input."""
-    sys = state_space(vehicle, model, inputs="wrench", method="complex-step")
-    return np.asarray(sys.A), np.asarray(sys.B)
+    A, B, _ = state_space_matrices(vehicle, model, inputs="wrench", method="complex-step")
+    return A, B
 
 
 def default_r(vehicle: Vehicle) -> tuple[float, float, float, float]:
@@ -42,12 +42,16 @@ def hover_lqr_gain(
     """LQR gain K (4, 12) and closed-loop eigenvalues (12,) for diagonal weights.
 
     q (12,) weights of [x y z phi theta psi vx vy vz p q r] errors; r (4,) of U1..U4.
-    Uses python-control's ``lqr`` on the hover linearisation with the wrench input.
+    K = R^-1 B^T P with P the stabilising solution of the continuous algebraic Riccati
+    equation A^T P + P A - P B R^-1 B^T P + Q = 0 (``scipy.linalg.solve_continuous_are``)
+    on the hover linearisation with the wrench input; the eigenvalues are those of A - B K.
     """
-    import control
+    from scipy.linalg import solve_continuous_are
 
     A, B = hover_wrench_linearisation(vehicle, model)
-    Q = np.diag(q if q is not None else DEFAULT_Q)
-    R = np.diag(r if r is not None else default_r(vehicle))
-    K, _, poles = control.lqr(A, B, Q, R)
-    return np.asarray(K), np.asarray(poles)
+    Q = np.diag(np.asarray(q if q is not None else DEFAULT_Q, dtype=float))
+    R = np.diag(np.asarray(r if r is not None else default_r(vehicle), dtype=float))
+    P = solve_continuous_are(A, B, Q, R)
+    K = np.linalg.solve(R, B.T @ P)
+    poles, _ = np.linalg.eig(A - B @ K)
+    return K, poles

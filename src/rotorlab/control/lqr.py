@@ -3,56 +3,57 @@
 The error is taken in yaw-aligned axes so that one hover design serves every heading:
 e = [position error, phi, theta, psi error, velocity error, p, q, r] with the world
 position and velocity errors (and the acceleration feed-forward) rotated by -psi.
+U = U_hover + m a_ref,z e_1 - K e (4,) [N, N m]; the horizontal acceleration
+feed-forward enters as attitude references theta* = a_x / g, phi* = -a_y / g (lecture
+eq 46), in yaw-aligned axes. References: x*, y*, psi*, z*, velocity and acceleration
+feed-forward (world). Output: a wrench.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from ..dynamics.jit import block_jit
+from ..dynamics.trig import sincos
 from ..layout import G_LQR, P_G, P_MASS, R_ACC, R_VEL
-from .pid import wrap_angle
-from .vectors import world_velocity
+from .pid import world_velocity, wrap_angle
 
 
-@njit(cache=True)
-def lqr_wrench(c, ref, gains, p, wrench_out, att_ref_out):
-    """U = U_hover + m a_ref,z e_1 - K e (4,) [N, N m] for the measured canonical state c.
-
-    ref: x*, y*, psi*, z*, then velocity and acceleration feed-forward (world axes).
-    The horizontal acceleration feed-forward enters as attitude references
-    theta* = a_x / g, phi* = -a_y / g (lecture eq 46), in yaw-aligned axes.
-    """
-    m = p[P_MASS]
-    g = p[P_G]
-    psi = c[5]
-    cp, sp = np.cos(psi), np.sin(psi)
-    vx, vy, vz = world_velocity(c)
-    ex, ey, ez = c[0] - ref[0], c[1] - ref[1], c[2] - ref[3]
-    evx, evy, evz = vx - ref[R_VEL], vy - ref[R_VEL + 1], vz - ref[R_VEL + 2]
-    ax, ay = ref[R_ACC], ref[R_ACC + 1]
+@block_jit
+def update(C, REF, G, INTEG, P, dt, REQ, ATT):
+    """One controller update of a block (arguments as rotorlab.control.quadsim_pid.update);
+    writes REQ (4, L) the wrench U1 [N], U2..U4 [N m]."""
     e = np.empty(12)
-    e[0] = cp * ex + sp * ey
-    e[1] = -sp * ex + cp * ey
-    e[2] = ez
-    theta_ff = (cp * ax + sp * ay) / g
-    phi_ff = -(-sp * ax + cp * ay) / g
-    e[3] = c[3] - phi_ff
-    e[4] = c[4] - theta_ff
-    e[5] = wrap_angle(psi - ref[2])
-    e[6] = cp * evx + sp * evy
-    e[7] = -sp * evx + cp * evy
-    e[8] = evz
-    e[9] = c[9]
-    e[10] = c[10]
-    e[11] = c[11]
-    for i in range(4):
-        acc = 0.0
-        for j in range(12):
-            acc -= gains[G_LQR + 12 * i + j] * e[j]
-        wrench_out[i] = acc
-    wrench_out[0] += m * (g + ref[R_ACC + 2])
-    att_ref_out[0] = phi_ff
-    att_ref_out[1] = theta_ff
-    att_ref_out[2] = ref[2]
-    att_ref_out[3] = ref[3]
+    for j in range(C.shape[1]):
+        m = P[P_MASS, j]
+        g = P[P_G, j]
+        psi = C[5, j]
+        sp, cp = sincos(psi)
+        vx, vy, vz = world_velocity(C, j)
+        ex, ey, ez = C[0, j] - REF[0, j], C[1, j] - REF[1, j], C[2, j] - REF[3, j]
+        evx, evy, evz = vx - REF[R_VEL, j], vy - REF[R_VEL + 1, j], vz - REF[R_VEL + 2, j]
+        ax, ay = REF[R_ACC, j], REF[R_ACC + 1, j]
+        e[0] = cp * ex + sp * ey
+        e[1] = -sp * ex + cp * ey
+        e[2] = ez
+        theta_ff = (cp * ax + sp * ay) / g
+        phi_ff = -(-sp * ax + cp * ay) / g
+        e[3] = C[3, j] - phi_ff
+        e[4] = C[4, j] - theta_ff
+        e[5] = wrap_angle(psi - REF[2, j])
+        e[6] = cp * evx + sp * evy
+        e[7] = -sp * evx + cp * evy
+        e[8] = evz
+        e[9] = C[9, j]
+        e[10] = C[10, j]
+        e[11] = C[11, j]
+        for i in range(4):
+            acc = 0.0
+            for k in range(12):
+                acc -= G[G_LQR + 12 * i + k, j] * e[k]
+            REQ[i, j] = acc
+        REQ[0, j] += m * (g + REF[R_ACC + 2, j])
+        ATT[0, j] = phi_ff
+        ATT[1, j] = theta_ff
+        ATT[2, j] = REF[2, j]
+        ATT[3, j] = REF[3, j]

@@ -1,37 +1,89 @@
-"""PID pieces shared by the attitude/altitude loops (numba-compiled, explicit state).
+"""PID pieces shared by the attitude/altitude loops, for lane j of a block of vehicles.
 
 Derivative on the measured rate (no derivative kick on steps), integrator clamped to
-its limit (anti-windup), as in the Quad-Sim kit and simple-pid.
+its limit (anti-windup), as in the Quad-Sim kit and simple-pid. The helpers are inlined
+into the controllers' lane loops (:mod:`rotorlab.dynamics.common`).
 """
 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from ..dynamics.common import inline, rotation_entries
+from ..dynamics.trig import sincos
 from ..layout import G_ILIM, G_KD, G_KI, G_KP, G_LOOP
 
+TWO_PI = 2.0 * np.pi
 
-@njit(cache=True)
+
+@inline
 def wrap_angle(a):
-    """Angle wrapped to [-pi, pi) rad."""
-    return (a + np.pi) % (2.0 * np.pi) - np.pi
+    """Angle wrapped to [-pi, pi) rad (branch-free: it vectorises)."""
+    b = a + np.pi
+    return b - TWO_PI * np.floor(b / TWO_PI) - np.pi
 
 
-@njit(cache=True)
-def pid_loop(loop, error, measured_rate, gains, integ, dt):
-    """One PID loop: kp e + ki int(e) - kd rate; advances ``integ[loop]`` by e dt, clamped.
+@inline
+def clip(v, lim):
+    """v limited to [-lim, lim]."""
+    return min(max(v, -lim), lim)
 
-    loop: 0 roll, 1 pitch, 2 yaw, 3 altitude; gains (NG,); integ (4,) integrals of the
-    error [rad s or m s]; dt the controller period [s]. Units of the output are those of
-    the gains (% throttle for Quad-Sim, N m or rad/s for Canal).
-    """
-    base = G_LOOP + 4 * loop
-    lim = gains[base + G_ILIM]
-    i_new = integ[loop] + error * dt
-    if i_new > lim:
-        i_new = lim
-    elif i_new < -lim:
-        i_new = -lim
-    integ[loop] = i_new
-    return gains[base + G_KP] * error + gains[base + G_KI] * i_new - gains[base + G_KD] * measured_rate
+
+@inline
+def world_velocity(C, j):
+    """World velocity (3 scalars) [m/s] of lane j of a canonical block C (NC, L)."""
+    sf, cf = sincos(C[3, j])
+    st, ct = sincos(C[4, j])
+    sp, cp = sincos(C[5, j])
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_entries(sf, cf, st, ct, sp, cp)
+    u, v, w = C[6, j], C[7, j], C[8, j]
+    return (
+        r00 * u + r01 * v + r02 * w,
+        r10 * u + r11 * v + r12 * w,
+        r20 * u + r21 * v + r22 * w,
+    )
+
+
+# gain rows of each loop (constants: an index computed from a variable stops the lane
+# loop from vectorising)
+_ROLL, _PITCH, _YAW, _ALT = (G_LOOP + 4 * loop for loop in range(4))
+
+
+@inline
+def pid_loop(error, measured_rate, kp, ki, kd, lim, integral, dt):
+    """One PID loop: (kp e + ki int(e) - kd rate, the new integral), the integral of the
+    error [rad s or m s] advanced by e dt and clamped to +-lim (anti-windup); dt the
+    controller period [s]. The output has the units of the gains (% throttle for
+    Quad-Sim, N m or rad/s for Canal)."""
+    i_new = min(max(integral + error * dt, -lim), lim)
+    return kp * error + ki * i_new - kd * measured_rate, i_new
+
+
+@inline
+def attitude_altitude_loops(C, ref_phi, ref_theta, ref_psi, ref_z, G, INTEG, dt, j):
+    """(Z, roll, pitch, yaw) outputs of the four PID loops of lane j for the references
+    phi*, theta*, psi* [rad], z* [m]; C the canonical measured state; G (NG, L) gains
+    (per loop kp, ki, kd, integrator limit); INTEG (4 L,) the loop integrals (lane j's
+    at 4 j .. 4 j + 3), advanced in place."""
+    zdot = world_velocity(C, j)[2]
+    o_roll, i_roll = pid_loop(
+        ref_phi - C[3, j], C[9, j], G[_ROLL + G_KP, j], G[_ROLL + G_KI, j], G[_ROLL + G_KD, j],
+        G[_ROLL + G_ILIM, j], INTEG[4 * j + 0], dt,
+    )  # fmt: skip
+    o_pitch, i_pitch = pid_loop(
+        ref_theta - C[4, j], C[10, j], G[_PITCH + G_KP, j], G[_PITCH + G_KI, j], G[_PITCH + G_KD, j],
+        G[_PITCH + G_ILIM, j], INTEG[4 * j + 1], dt,
+    )  # fmt: skip
+    o_yaw, i_yaw = pid_loop(
+        wrap_angle(ref_psi - C[5, j]), C[11, j], G[_YAW + G_KP, j], G[_YAW + G_KI, j], G[_YAW + G_KD, j],
+        G[_YAW + G_ILIM, j], INTEG[4 * j + 2], dt,
+    )  # fmt: skip
+    o_alt, i_alt = pid_loop(
+        ref_z - C[2, j], zdot, G[_ALT + G_KP, j], G[_ALT + G_KI, j], G[_ALT + G_KD, j],
+        G[_ALT + G_ILIM, j], INTEG[4 * j + 3], dt,
+    )  # fmt: skip
+    INTEG[4 * j + 0] = i_roll
+    INTEG[4 * j + 1] = i_pitch
+    INTEG[4 * j + 2] = i_yaw
+    INTEG[4 * j + 3] = i_alt
+    return o_alt, o_roll, o_pitch, o_yaw

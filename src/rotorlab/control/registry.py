@@ -1,0 +1,65 @@
+"""The controllers: one entry per controller, the one place that says what it is.
+
+Importing this module imports no compiled code: an entry names the module that holds
+the controller's compiled ``update`` (a block function, see
+rotorlab.control.quadsim_pid.update), which the simulator imports when it flies it.
+``actuation`` is what its four outputs are (None: the scenario chooses, for the open
+loop); ``command_set`` is what its references are (attitude: phi, theta, psi, z;
+position: x, y, psi, z; None: the motor-stage commands of the actuation).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+
+@dataclass(frozen=True)
+class ControllerEntry:
+    """A controller: file name, kernel id, compiled module, output, references, default
+    desaturation of the inverse mixer, and a one-line summary."""
+
+    name: str
+    id: int
+    module: str
+    actuation: Literal["throttle", "wrench"] | None
+    command_set: Literal["attitude", "position"] | None
+    desaturation: Literal["clip", "attitude-priority"]
+    summary: str
+
+    @property
+    def tracks_position(self) -> bool:
+        """True for controllers whose references are positions (they take a trajectory)."""
+        return self.command_set == "position"
+
+
+CONTROLLERS: dict[str, ControllerEntry] = {
+    e.name: e
+    for e in (
+        ControllerEntry("none", 0, "rotorlab.control.open_loop", None, None, "clip",
+                        "commands go to the motors as throttle, speed or wrench"),
+        ControllerEntry("quadsim-pid", 1, "rotorlab.control.quadsim_pid", "throttle", "attitude", "clip",
+                        "the Quad-Sim kit's attitude/altitude PID in % throttle"),
+        ControllerEntry("canal-pd", 2, "rotorlab.control.canal_pd", "wrench", "attitude", "clip",
+                        "Canal's torque-form PD with hover feed-forward"),
+        ControllerEntry("quadsim-position", 3, "rotorlab.control.quadsim_position", "throttle", "position",
+                        "clip", "the Quad-Sim kit's position loop over its PID"),
+        ControllerEntry("lqr", 4, "rotorlab.control.lqr", "wrench", "position", "attitude-priority",
+                        "LQR on the hover linearisation"),
+        ControllerEntry("se3", 5, "rotorlab.control.geometric", "wrench", "position", "attitude-priority",
+                        "Lee, Leok and McClamroch's geometric controller on SE(3)"),
+        ControllerEntry("cascade", 6, "rotorlab.control.cascade", "wrench", "position", "attitude-priority",
+                        "position -> velocity -> attitude -> rate, limits at every level"),
+    )
+}  # fmt: skip
+
+CONTROLLER_NAMES: tuple[str, ...] = tuple(CONTROLLERS)
+POSITION_CONTROLLERS: tuple[str, ...] = tuple(n for n, e in CONTROLLERS.items() if e.tracks_position)
+
+
+def controller_entry(name: str) -> ControllerEntry:
+    """The entry of a controller by name (ValueError naming the choices otherwise)."""
+    try:
+        return CONTROLLERS[name]
+    except KeyError:
+        raise ValueError(f"controller: got {name!r}, expected one of {', '.join(CONTROLLERS)}") from None

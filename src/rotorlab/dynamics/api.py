@@ -1,0 +1,80 @@
+"""The compiled model functions for one vehicle, from Python (a block of one lane).
+
+The kernel, the adaptive integrator, linearisation and the closed-loop analysis all go
+through the same compiled block functions; these wrappers lay one vehicle's row out as
+a block (NX, 1) and back. x (NX,) state of the model's own coordinates, p (NP,)
+parameters, omega_cmd (4,) [rad/s], dist (ND,) (zeros when None).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..layout import NC, ND, NX
+from .registry import model_entry
+
+
+def _column(a: np.ndarray, dtype) -> np.ndarray:
+    return np.ascontiguousarray(np.asarray(a, dtype=dtype).reshape(-1, 1))
+
+
+def state_derivative(model: str, x: np.ndarray, omega_cmd: np.ndarray, p: np.ndarray,
+                     dist: np.ndarray | None = None) -> np.ndarray:  # fmt: skip
+    """dx/dt (NX,) of one vehicle (complex x or omega_cmd give a complex result)."""
+    dtype = np.result_type(np.asarray(x).dtype, np.asarray(omega_cmd).dtype, float)
+    X = _column(x, dtype)
+    U = _column(omega_cmd, dtype)
+    D = _column(np.zeros(ND) if dist is None else dist, float)
+    out = np.empty((NX, 1), dtype=dtype)
+    model_entry(model).compiled().derivative(X, U, _column(p, float), D, out)
+    return out[:, 0]
+
+
+def to_canonical(model: str, x: np.ndarray) -> np.ndarray:
+    """The canonical 12-state (x y z phi theta psi u v w p q r) of one state row."""
+    C = np.empty((NC, 1))
+    model_entry(model).compiled().to_canonical(_column(x, float), C)
+    return C[:, 0]
+
+
+def project(model: str, x: np.ndarray, p: np.ndarray) -> None:
+    """Renormalise a quaternion and apply the ground, in place on ``x`` (NX,) float64."""
+    X = _column(x, float)
+    model_entry(model).compiled().project(X, _column(p, float))
+    x[:] = X[:, 0]
+
+
+def state_status(model: str, x: np.ndarray) -> int:
+    """STATUS_OK, STATUS_DIVERGED or STATUS_SINGULAR of one state row."""
+    st = np.zeros(1, dtype=np.int64)
+    model_entry(model).compiled().status(_column(x, float), st)
+    return int(st[0])
+
+
+def actuate(actuation: str, command: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(rotor speed commands (4,) [rad/s], throttle applied (4,) [%] or NaN, saturation
+    flags (4,) uint8) of four motor-stage commands in mode ``actuation`` ("throttle",
+    "speed", "wrench"), through the kernel's compiled actuation stage."""
+    from . import actuation as stage
+
+    if actuation not in stage.ACTUATIONS:
+        raise ValueError(f"actuation: got {actuation!r}, expected one of {', '.join(stage.ACTUATIONS)}")
+    omega = np.empty((4, 1))
+    thr = np.empty((4, 1))
+    sat = np.empty((4, 1), dtype=np.uint8)
+    getattr(stage, actuation)(_column(command, float), _column(p, float), omega, thr, sat)
+    return omega[:, 0], thr[:, 0], sat[:, 0]
+
+
+def wrench_to_speed(wrench: np.ndarray, p: np.ndarray, omega_out: np.ndarray, sat_out: np.ndarray) -> None:
+    """Inverse mixer of one vehicle: rotor speeds (4,) [rad/s] into ``omega_out`` and
+    saturation flags into ``sat_out`` for a wrench (4,) [N, N m]."""
+    omega, _, sat = actuate("wrench", wrench, p)
+    omega_out[:] = omega
+    sat_out[:] = sat
+
+
+def throttle_to_speed(throttle_pct: float, p: np.ndarray) -> tuple[float, float, bool]:
+    """(saturated throttle [%], steady rotor speed [rad/s], saturated?) of one motor command."""
+    omega, thr, sat = actuate("throttle", np.full(4, float(throttle_pct)), p)
+    return float(thr[0]), float(omega[0]), bool(sat[0])

@@ -1,0 +1,81 @@
+"""Body-frame Newton-Euler model (lecture eq 35-37), the default.
+
+States: x y z [m], phi theta psi [rad], u v w [m/s, body], p q r [rad/s, body], rotors.
+    M (V_b_dot + omega_b x V_b) = F_b,  J omega_b_dot + omega_b x J omega_b = tau_b,
+    X_w_dot = R V_b,  Theta_dot = T(Theta) omega_b.
+"""
+
+from __future__ import annotations
+
+from ..layout import D_FORCE_B, D_FORCE_W, D_WIND_W, P_DRAG, P_G, P_MASS, S_POS, S_RATE, S_VEL
+from .common import (
+    body_torque,
+    euler_kinematics,
+    euler_trig,
+    motor_lag,
+    rate_dot,
+    rotation_entries,
+    rotor_wrench,
+)
+from .coordinates import canonical_lanes, project_lanes, status_lanes
+from .jit import block_jit
+
+
+@block_jit
+def derivative(X, U, P, D, OUT):
+    """dX/dt of a block: X (NX, L) states, U (4, L) rotor speed commands [rad/s],
+    P (NP, L) parameters, D (ND, L) disturbance force [N] (world, body), torque [N m]
+    (body) and wind [m/s] (world); writes OUT (NX, L)."""
+    for j in range(X.shape[1]):
+        u, v, w = X[S_VEL, j], X[S_VEL + 1, j], X[S_VEL + 2, j]
+        wx, wy, wz = X[S_RATE, j], X[S_RATE + 1, j], X[S_RATE + 2, j]
+        sf, cf, st, ct, sp, cp = euler_trig(X, j)
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_entries(sf, cf, st, ct, sp, cp)
+        m = P[P_MASS, j]
+        g = P[P_G, j]
+        U1, U2, U3, U4, obar = rotor_wrench(X, P, j)
+        # world velocity, world force (gravity, drag on the air-relative velocity, disturbance)
+        xd = r00 * u + r01 * v + r02 * w
+        yd = r10 * u + r11 * v + r12 * w
+        zd = r20 * u + r21 * v + r22 * w
+        fwx = -P[P_DRAG, j] * (xd - D[D_WIND_W, j]) + D[D_FORCE_W, j]
+        fwy = -P[P_DRAG + 1, j] * (yd - D[D_WIND_W + 1, j]) + D[D_FORCE_W + 1, j]
+        fwz = -m * g - P[P_DRAG + 2, j] * (zd - D[D_WIND_W + 2, j]) + D[D_FORCE_W + 2, j]
+        # into body axes (R^T), plus thrust and body disturbance
+        fbx = r00 * fwx + r10 * fwy + r20 * fwz + D[D_FORCE_B, j]
+        fby = r01 * fwx + r11 * fwy + r21 * fwz + D[D_FORCE_B + 1, j]
+        fbz = r02 * fwx + r12 * fwy + r22 * fwz + D[D_FORCE_B + 2, j] + U1
+        OUT[S_POS, j] = xd
+        OUT[S_POS + 1, j] = yd
+        OUT[S_POS + 2, j] = zd
+        euler_kinematics(sf, cf, st, ct, wx, wy, wz, j, OUT)
+        OUT[S_VEL, j] = fbx / m - (wy * w - wz * v)
+        OUT[S_VEL + 1, j] = fby / m - (wz * u - wx * w)
+        OUT[S_VEL + 2, j] = fbz / m - (wx * v - wy * u)
+    for j in range(X.shape[1]):  # a second lane loop: see rotorlab.dynamics.jit
+        wx, wy, wz = X[S_RATE, j], X[S_RATE + 1, j], X[S_RATE + 2, j]
+        U1, U2, U3, U4, obar = rotor_wrench(X, P, j)
+        tx, ty, tz = body_torque(wx, wy, wz, U2, U3, U4, obar, P, D, j)
+        a0, a1, a2 = rate_dot(wx, wy, wz, tx, ty, tz, P, j)
+        OUT[S_RATE, j] = a0
+        OUT[S_RATE + 1, j] = a1
+        OUT[S_RATE + 2, j] = a2
+        motor_lag(X, U, P, j, OUT)
+
+
+@block_jit
+def to_canonical(X, C):
+    """Canonical 12-state C (NC, L) of the block X (NX, L)."""
+    canonical_lanes(X, C, False, False, False)
+
+
+@block_jit
+def project(X, P):
+    """After a step, in place: the ground where P[P_GROUND] = 1."""
+    project_lanes(X, P, False, False)
+
+
+@block_jit
+def status(X, ST):
+    """ST (L,) int64: STATUS_DIVERGED or STATUS_SINGULAR where a lane went wrong (others untouched)."""
+    status_lanes(X, ST, True)

@@ -1,0 +1,165 @@
+"""The models' own coordinates and the canonical 12-state, for a block of vehicles.
+
+Every model stores world position in S_POS; the attitude is Euler angles or a
+quaternion, the velocity body or world, the rates body rates or Euler rates. The
+canonical state (NC,) is x y z [m], phi theta psi [rad], u v w [m/s, body],
+p q r [rad/s, body]. The compiled block helpers take those three choices as constant
+arguments, which fold away when a model's own function is compiled
+(:mod:`rotorlab.dynamics.model_functions`); :func:`from_canonical` is plain numpy.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..layout import NC, NX, P_GROUND, S_ATT, S_POS, S_RATE, S_ROTOR, S_VEL, STATUS_DIVERGED, STATUS_SINGULAR
+from .common import inline, quaternion_entries, rotation_entries
+from .trig import sincos
+
+# |cos(theta)| below this stops an Euler-angle model: |theta| > arccos(1e-2) (~89.4 deg)
+SINGULARITY_COS = 1e-2
+SINGULAR_THETA = float(np.arccos(SINGULARITY_COS))
+
+
+@inline
+def _euler_of_quaternion(X, j):
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = quaternion_entries(
+        X[S_ATT, j], X[S_ATT + 1, j], X[S_ATT + 2, j], X[S_ATT + 3, j]
+    )
+    s = min(max(-r20, -1.0), 1.0)
+    return np.arctan2(r21, r22), np.arcsin(s), np.arctan2(r10, r00)
+
+
+@inline
+def canonical_lanes(X, C, quaternion, world_velocity, euler_rates):
+    """Write the canonical state of every lane of X (NX, L) into C (NC, L)."""
+    for j in range(X.shape[1]):
+        for i in range(3):
+            C[i, j] = X[S_POS + i, j]
+        if quaternion:
+            phi, theta, psi = _euler_of_quaternion(X, j)
+        else:
+            phi, theta, psi = X[S_ATT, j], X[S_ATT + 1, j], X[S_ATT + 2, j]
+        C[3, j] = phi
+        C[4, j] = theta
+        C[5, j] = psi
+        a, b, c = X[S_VEL, j], X[S_VEL + 1, j], X[S_VEL + 2, j]
+        sf, cf = sincos(phi)
+        st, ct = sincos(theta)
+        if world_velocity:
+            sp, cp = sincos(psi)
+            r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_entries(sf, cf, st, ct, sp, cp)
+            C[6, j] = r00 * a + r10 * b + r20 * c
+            C[7, j] = r01 * a + r11 * b + r21 * c
+            C[8, j] = r02 * a + r12 * b + r22 * c
+        else:
+            C[6, j] = a
+            C[7, j] = b
+            C[8, j] = c
+        fd, td, pd = X[S_RATE, j], X[S_RATE + 1, j], X[S_RATE + 2, j]
+        if euler_rates:
+            C[9, j] = fd - st * pd
+            C[10, j] = cf * td + sf * ct * pd
+            C[11, j] = -sf * td + cf * ct * pd
+        else:
+            C[9, j] = fd
+            C[10, j] = td
+            C[11, j] = pd
+
+
+@inline
+def project_lanes(X, P, quaternion, world_velocity):
+    """After a step, in place: renormalise a quaternion attitude, and where the vehicle
+    has a ground (P[P_GROUND] = 1) keep z >= 0 with no downward world velocity there
+    (the Quad-Sim kit's rough ground: no bounce, no friction, no torques)."""
+    for j in range(X.shape[1]):
+        if quaternion:
+            n = np.sqrt(X[S_ATT, j] ** 2 + X[S_ATT + 1, j] ** 2 + X[S_ATT + 2, j] ** 2 + X[S_ATT + 3, j] ** 2)
+            for i in range(4):
+                X[S_ATT + i, j] /= n
+    for j in range(X.shape[1]):
+        if P[P_GROUND, j] > 0.0 and X[S_POS + 2, j] < 0.0:
+            X[S_POS + 2, j] = 0.0
+            if world_velocity:
+                if X[S_VEL + 2, j] < 0.0:
+                    X[S_VEL + 2, j] = 0.0
+                continue
+            if quaternion:
+                R = quaternion_entries(X[S_ATT, j], X[S_ATT + 1, j], X[S_ATT + 2, j], X[S_ATT + 3, j])
+            else:
+                sf, cf = sincos(X[S_ATT, j])
+                st, ct = sincos(X[S_ATT + 1, j])
+                sp, cp = sincos(X[S_ATT + 2, j])
+                R = rotation_entries(sf, cf, st, ct, sp, cp)
+            r20, r21, r22 = R[6], R[7], R[8]
+            zd = r20 * X[S_VEL, j] + r21 * X[S_VEL + 1, j] + r22 * X[S_VEL + 2, j]
+            if zd < 0.0:
+                X[S_VEL, j] -= zd * r20
+                X[S_VEL + 1, j] -= zd * r21
+                X[S_VEL + 2, j] -= zd * r22
+
+
+@inline
+def status_lanes(X, ST, euler):
+    """ST[j] = STATUS_DIVERGED where lane j has a non-finite entry, STATUS_SINGULAR where
+    an Euler-angle model nears theta = +-90 deg; lanes that are fine are left as they are."""
+    for j in range(X.shape[1]):
+        probe = 0.0
+        for i in range(NX):
+            probe += X[i, j] * 0.0  # NaN as soon as one entry is NaN or infinite
+        singular = euler and np.abs(X[S_ATT + 1, j]) > SINGULAR_THETA
+        st = STATUS_SINGULAR if singular else ST[j]
+        ST[j] = STATUS_DIVERGED if probe != 0.0 else st
+
+
+def euler_to_quaternion(phi, theta, psi) -> np.ndarray:
+    """Scalar-first unit quaternion (4,) of ZYX Euler angles [rad], q0 >= 0 (complex-safe)."""
+    cf, sf = np.cos(phi / 2), np.sin(phi / 2)
+    ct, st = np.cos(theta / 2), np.sin(theta / 2)
+    cp, sp = np.cos(psi / 2), np.sin(psi / 2)
+    q0 = cf * ct * cp + sf * st * sp
+    q1 = sf * ct * cp - cf * st * sp
+    q2 = cf * st * cp + sf * ct * sp
+    q3 = cf * ct * sp - sf * st * cp
+    sign = 1.0 if np.real(q0) >= 0.0 else -1.0
+    return np.array((sign * q0, sign * q1, sign * q2, sign * q3))
+
+
+def from_canonical(c: np.ndarray, rotor_speeds: np.ndarray, *, quaternion: bool, world_velocity: bool,
+                   euler_rates: bool) -> np.ndarray:  # fmt: skip
+    """A model's state row (NX,) from a canonical state (NC,) and rotor speeds (4,) [rad/s].
+
+    The row has the dtype of ``c`` (complex for complex-step differentiation)."""
+    c = np.asarray(c)
+    if c.shape != (NC,):
+        raise ValueError(f"canonical state: expected shape ({NC},), got {c.shape}")
+    x = np.zeros(NX, dtype=np.result_type(c.dtype, float))
+    x[S_POS : S_POS + 3] = c[0:3]
+    phi, theta, psi = c[3], c[4], c[5]
+    if quaternion:
+        x[S_ATT : S_ATT + 4] = euler_to_quaternion(phi, theta, psi)
+    else:
+        x[S_ATT : S_ATT + 3] = (phi, theta, psi)
+    u, v, w = c[6], c[7], c[8]
+    if world_velocity:
+        cf, sf, ct, st = np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta)
+        cp, sp = np.cos(psi), np.sin(psi)
+        r00, r01, r02 = cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf
+        r10, r11, r12 = sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf
+        r20, r21, r22 = -st, ct * sf, ct * cf
+        x[S_VEL] = r00 * u + r01 * v + r02 * w
+        x[S_VEL + 1] = r10 * u + r11 * v + r12 * w
+        x[S_VEL + 2] = r20 * u + r21 * v + r22 * w
+    else:
+        x[S_VEL : S_VEL + 3] = (u, v, w)
+    p_, q_, r_ = c[9], c[10], c[11]
+    if euler_rates:
+        cf, sf = np.cos(phi), np.sin(phi)
+        ct, tt = np.cos(theta), np.tan(theta)
+        x[S_RATE] = p_ + sf * tt * q_ + cf * tt * r_
+        x[S_RATE + 1] = cf * q_ - sf * r_
+        x[S_RATE + 2] = (sf * q_ + cf * r_) / ct
+    else:
+        x[S_RATE : S_RATE + 3] = (p_, q_, r_)
+    x[S_ROTOR : S_ROTOR + 4] = rotor_speeds
+    return x

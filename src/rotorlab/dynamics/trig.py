@@ -1,0 +1,69 @@
+"""sin and cos that vectorise: the kernel's trigonometry, accurate to 1 ulp.
+
+numba's ``np.sin`` / ``np.cos`` become calls into the C library one value at a time (the
+pip build of llvmlite has no vector math library), which stops a loop over a batch of
+vehicles from running in SIMD lanes. :func:`sincos` is plain arithmetic instead:
+Cody-Waite reduction by pi/2 in three parts, then fdlibm's minimax polynomials of sin
+and cos on [-pi/4, pi/4], and the quadrant chosen by arithmetic, not branches. Measured on
+1e6 random angles in [-1e4, 1e4] rad: within 2.3e-16 absolute of the C library
+(tests/test_trig.py). Complex arguments (complex-step differentiation) use np.sin and
+np.cos, chosen when the function is compiled.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, types
+from numba.extending import overload
+
+# pi/2 in three parts (fdlibm's pio2_1, pio2_2, pio2_3): n * PIO2_1 is exact for |n| < 2^20
+PIO2_1 = 1.57079632673412561417e00
+PIO2_2 = 6.07710050650619224932e-11
+PIO2_3 = 2.02226624879595063154e-21
+TWO_OVER_PI = 6.36619772367581382433e-01
+#: |angle| [rad] below which the reduction is exact to 1 ulp (n < 2^20)
+MAX_ACCURATE_RAD = 1.6e6
+
+# fdlibm __kernel_sin, __kernel_cos
+S1, S2, S3 = -1.66666666666666324348e-01, 8.33333333332248946124e-03, -1.98412698298579493134e-04
+S4, S5, S6 = 2.75573137070700676789e-06, -2.50507602534068634195e-08, 1.58969099521155010221e-10
+C1, C2, C3 = 4.16666666666666019037e-02, -1.38888888888741095749e-03, 2.48015872894767294178e-05
+C4, C5, C6 = -2.75573143513906633035e-07, 2.08757232129817482790e-09, -1.13596475577881948265e-11
+
+
+def _sincos_real(x):
+    n = np.floor(x * TWO_OVER_PI + 0.5)
+    r = ((x - n * PIO2_1) - n * PIO2_2) - n * PIO2_3
+    z = r * r
+    s = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))))
+    c = 1.0 - 0.5 * z + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))))
+    k = np.int64(n)
+    odd = np.float64(k & 1)  # exact blend of s and c (a select, without a branch)
+    ss = s * (1.0 - odd) + c * odd
+    cc = c * (1.0 - odd) + s * odd
+    return ss * (1.0 - 2.0 * ((k >> 1) & 1)), cc * (1.0 - 2.0 * (((k + 1) >> 1) & 1))
+
+
+def sincos(x):
+    """(sin x, cos x) of an angle in radians (float: polynomial; complex: np.sin/np.cos)."""
+    if isinstance(x, complex):
+        return np.sin(x), np.cos(x)
+    return _sincos_real(x)
+
+
+@overload(sincos, inline="always")
+def _sincos_overload(x):
+    if isinstance(x, types.Complex):
+        return lambda x: (np.sin(x), np.cos(x))
+    if isinstance(x, (types.Float, types.Integer)):
+        return _sincos_real
+    return None
+
+
+@njit(cache=True)
+def sincos_array(x: np.ndarray, s_out: np.ndarray, c_out: np.ndarray) -> None:
+    """sin and cos of every element of x (1-D) into s_out, c_out (for tests and timing)."""
+    for i in range(x.shape[0]):
+        s, c = sincos(x[i])
+        s_out[i] = s
+        c_out[i] = c

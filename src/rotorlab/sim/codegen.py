@@ -1,0 +1,92 @@
+"""One compiled kernel per flight shape: a copy of kernel_template.py with its shape set.
+
+A flight shape is (model, controller, actuation, integrator). numba compiles a function
+once per process unless it is cached on disk, and it caches only functions defined in a
+file (closures and functions passed as arguments are compiled anew in every process).
+So each shape gets a real file, ``<cache>/kernels/kernel_<shape>.py``, written once
+(atomically, and only when its text changes, so that numba's cache, keyed by the file's
+time stamp, stays valid), and imported under a module name of its own. The cache
+directory is the package's numba cache (rotorlab._numba_cache: keyed by the package's
+source, so any change of the source gives fresh kernels).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import re
+import sys
+import tempfile
+from functools import cache
+from pathlib import Path
+from types import ModuleType
+
+from .. import _numba_cache
+from ..control.registry import controller_entry
+from ..dynamics.actuation import ACTUATIONS
+from ..dynamics.registry import model_entry
+
+TEMPLATE = Path(__file__).with_name("kernel_template.py")
+_SHAPE = re.compile(r"# --- shape .*?# --- end of shape ---\n", re.S)
+INTEGRATORS = ("rk4", "euler")
+
+
+def shape_source(model: str, controller: str, actuation: str, integrator: str) -> str:
+    """The kernel module's source for one flight shape."""
+    if actuation not in ACTUATIONS:
+        raise ValueError(f"actuation: got {actuation!r}, expected one of {', '.join(ACTUATIONS)}")
+    if integrator not in INTEGRATORS:
+        raise ValueError(f"integrator: got {integrator!r}, expected one of {', '.join(INTEGRATORS)}")
+    shape = (
+        f"# --- shape: {model}, {controller}, {actuation}, {integrator} (generated) ---\n"
+        f'MODEL_MODULE = "{model_entry(model).module}"\n'
+        f'CONTROL_MODULE = "{controller_entry(controller).module}"\n'
+        f'ACTUATION = "{actuation}"\n'
+        f'INTEGRATOR = "{integrator}"\n'
+        "# --- end of shape ---\n"
+    )
+    text = TEMPLATE.read_text()
+    if not _SHAPE.search(text):
+        raise RuntimeError(f"{TEMPLATE}: no shape block")
+    return _SHAPE.sub(lambda _m: shape, text, count=1)
+
+
+def kernel_dir() -> Path:
+    """Where the generated kernel files live (created if needed)."""
+    _numba_cache.configure()
+    import numba
+
+    base = numba.config.CACHE_DIR
+    d = Path(base) / "kernels" if base else Path(tempfile.gettempdir()) / f"rotorlab-kernels-{os.getuid()}"
+    d.mkdir(parents=True, exist_ok=True)
+    return d
+
+
+def _write_if_changed(path: Path, text: str) -> None:
+    try:
+        if path.read_text() == text:
+            return
+    except OSError:
+        pass
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.stem, suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+@cache
+def kernel_module(model: str, controller: str, actuation: str, integrator: str) -> ModuleType:
+    """The compiled kernel module of a flight shape (its ``run`` flies a batch)."""
+    key = "_".join(re.sub(r"\W", "_", s) for s in (model, controller, actuation, integrator))
+    path = kernel_dir() / f"kernel_{key}.py"
+    _write_if_changed(path, shape_source(model, controller, actuation, integrator))
+    name = f"rotorlab._kernels.{key}"
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module

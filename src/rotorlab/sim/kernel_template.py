@@ -1,0 +1,207 @@
+"""The source of every compiled kernel: one flight shape, blocks of vehicles in SIMD lanes.
+
+:mod:`rotorlab.sim.codegen` writes a copy of this file per flight shape (model,
+controller, actuation, integrator), with the four names of the shape block below set,
+and imports it: each copy's functions are compiled for that shape alone, so the loop has
+no run-time dispatch, a fresh cache compiles only what a scenario uses, and numba's
+on-disk cache serves every later process. Read as a module of its own it is the shape
+of the Quad-Sim demo.
+
+Per block of up to LANES vehicles (one column each): every ``ctrl_every`` plant steps
+the controller reads the measured state and sets rotor speed commands, held until its
+next update (zero-order hold); the plant is integrated at dt; every ``record_every``
+steps one output row is written. A vehicle whose state turns non-finite or reaches the
+Euler singularity stops there with its status; its rows up to that point are kept.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+import numpy as np
+from numba import njit, prange
+
+from rotorlab.dynamics import actuation as _actuation
+from rotorlab.layout import NC, ND, NG, NP, NR, NX, P_MIX, P_TAU, S_ROTOR, STATUS_OK
+from rotorlab.sim import steps
+
+# --- shape (rotorlab.sim.codegen replaces these four lines) ---
+MODEL_MODULE = "rotorlab.dynamics.body"
+CONTROL_MODULE = "rotorlab.control.quadsim_pid"
+ACTUATION = "throttle"
+INTEGRATOR = "rk4"
+# --- end of shape ---
+
+#: vehicles per block: the SIMD lanes of one loop (4 doubles per AVX2 register, so 16 is
+#: four registers a value, and a block's arrays stay inside the L1 cache)
+LANES = 16
+
+_model = importlib.import_module(MODEL_MODULE)
+derivative = _model.derivative
+to_canonical = _model.to_canonical
+project = _model.project
+state_status = _model.status
+control_update = importlib.import_module(CONTROL_MODULE).update
+actuate = getattr(_actuation, ACTUATION)
+RK4 = INTEGRATOR == "rk4"
+
+
+@njit(cache=True)
+def _rk4_step(X, XT, K1, K2, K3, K4, OMEGA, P, D, h):
+    """One RK4 step of the block X (NX, L) by h [s], inputs held; XT, K1..K4 work arrays."""
+    derivative(X, OMEGA, P, D, K1)
+    steps.stage(X, K1, h * 0.5, XT)
+    derivative(XT, OMEGA, P, D, K2)
+    steps.stage(X, K2, h * 0.5, XT)
+    derivative(XT, OMEGA, P, D, K3)
+    steps.stage(X, K3, h * 1.0, XT)
+    derivative(XT, OMEGA, P, D, K4)
+    steps.rk4_update(X, K1, K2, K3, K4, h)
+
+
+@njit(cache=True)
+def _euler_step(X, XT, K1, K2, K3, K4, OMEGA, P, D, h):
+    """One explicit Euler step (arguments as the RK4 step)."""
+    derivative(X, OMEGA, P, D, K1)
+    steps.euler_update(X, K1, h)
+
+
+plant_step = _rk4_step if RK4 else _euler_step
+
+
+@njit(cache=True)
+def control_step(X, C, REF, G, INTEG, P, dt_ctrl, REQ, ATT, OMEGA, THR, SAT):
+    """One controller update of a block, the one shared by the kernel, the adaptive
+    integrator and the closed-loop analysis: measure (C = canonical state of X), run the
+    controller on the references REF, actuate (OMEGA rotor speed commands [rad/s], THR
+    throttle [%], SAT flags) and set instantaneous motors (tau_m = 0) to their command."""
+    to_canonical(X, C)
+    control_update(C, REF, G, INTEG, P, dt_ctrl, REQ, ATT)
+    actuate(REQ, P, OMEGA, THR, SAT)
+    for j in range(X.shape[1]):
+        if P[P_TAU, j] <= 0.0:
+            for m in range(4):
+                X[S_ROTOR + m, j] = OMEGA[m, j]
+
+
+@njit(cache=True)
+def record_row(out, lo, L, row, X, C, P, OMEGA, THR, REQ, ATT, SAT, alive):
+    """Output row ``row`` of every live lane: canonical state, rotor speeds, the wrench
+    they give, the controller's latest commands and saturation flags."""
+    to_canonical(X, C)
+    for j in range(L):
+        if not alive[j]:
+            continue
+        i = lo + j
+        for n in range(NC):
+            out.state[i, row, n] = C[n, j]
+        for k in range(4):
+            u = 0.0
+            for m in range(4):
+                u += P[P_MIX + 4 * k + m, j] * X[S_ROTOR + m, j] * X[S_ROTOR + m, j]
+            out.wrench[i, row, k] = u
+            out.rotor[i, row, k] = X[S_ROTOR + k, j]
+            out.rotor_cmd[i, row, k] = OMEGA[k, j]
+            out.throttle[i, row, k] = THR[k, j]
+            out.request[i, row, k] = REQ[k, j]
+            out.att_ref[i, row, k] = ATT[k, j]
+            out.saturated[i, row, k] = SAT[k, j]
+        out.n_rec[i] = row + 1
+
+
+@njit(cache=True)
+def fly_block(b, x0, params, gains, refs, dist, dt, n_steps, ctrl_every, record_every, out):
+    """Fly block b (vehicles b LANES .. ) of the batch; see :func:`run`."""
+    N = x0.shape[0]
+    lo = b * LANES
+    L = min(LANES, N - lo)
+    X = np.empty((NX, L))
+    P = np.empty((NP, L))
+    G = np.empty((NG, L))
+    for j in range(L):
+        i = lo + j
+        for n in range(NX):
+            X[n, j] = x0[i, n]
+        for n in range(NP):
+            P[n, j] = params[i, n]
+        gi = i if gains.shape[0] > 1 else 0
+        for n in range(NG):
+            G[n, j] = gains[gi, n]
+    XT = np.empty((NX, L))
+    K1 = np.empty((NX, L))
+    K2 = np.empty((NX, L))
+    K3 = np.empty((NX, L))
+    K4 = np.empty((NX, L))
+    C = np.empty((NC, L))
+    REF = np.empty((NR, L))
+    D = np.zeros((ND, L))
+    INTEG = np.zeros(4 * L)
+    OMEGA = np.zeros((4, L))
+    THR = np.full((4, L), np.nan)
+    REQ = np.zeros((4, L))
+    ATT = np.full((4, L), np.nan)
+    SAT = np.zeros((4, L), dtype=np.uint8)
+    ST = np.zeros(L, dtype=np.int64)
+    alive = np.ones(L, dtype=np.bool_)
+    n_alive = L
+    for j in range(L):
+        out.status[lo + j] = STATUS_OK
+        out.stop_step[lo + j] = n_steps
+        out.n_rec[lo + j] = 0
+    n_ref = refs.shape[1]
+    n_dist = dist.shape[1]
+    if n_dist == 1:
+        for j in range(L):
+            di = lo + j if dist.shape[0] > 1 else 0
+            for n in range(ND):
+                D[n, j] = dist[di, 0, n]
+    dt_ctrl = dt * ctrl_every
+    for step in range(n_steps + 1):
+        if step % ctrl_every == 0:
+            k = min(step // ctrl_every, n_ref - 1)
+            for j in range(L):
+                ri = lo + j if refs.shape[0] > 1 else 0
+                for n in range(NR):
+                    REF[n, j] = refs[ri, k, n]
+            control_step(X, C, REF, G, INTEG, P, dt_ctrl, REQ, ATT, OMEGA, THR, SAT)
+        if step % record_every == 0:
+            record_row(out, lo, L, step // record_every, X, C, P, OMEGA, THR, REQ, ATT, SAT, alive)
+        if step == n_steps:
+            break
+        if n_dist > 1:
+            s = min(step, n_dist - 1)
+            for j in range(L):
+                di = lo + j if dist.shape[0] > 1 else 0
+                for n in range(ND):
+                    D[n, j] = dist[di, s, n]
+        plant_step(X, XT, K1, K2, K3, K4, OMEGA, P, D, dt)
+        project(X, P)
+        state_status(X, ST)
+        for j in range(L):
+            if alive[j] and ST[j] != STATUS_OK:
+                alive[j] = False
+                n_alive -= 1
+                out.status[lo + j] = ST[j]
+                out.stop_step[lo + j] = step + 1
+            if not alive[j]:  # a stopped lane flies on from its start, unrecorded
+                for n in range(NX):
+                    X[n, j] = x0[lo + j, n]
+                for n in range(4):
+                    INTEG[4 * j + n] = 0.0
+        if n_alive == 0:
+            break
+
+
+@njit(cache=True, parallel=True)
+def run(x0, params, gains, refs, dist, dt, n_steps, ctrl_every, record_every, out):
+    """Fly a batch of N vehicles, blocks of LANES in parallel over the cores.
+
+    x0 (N, NX) initial states; params (N, NP); gains (N or 1, NG); refs (N or 1, K, NR)
+    references at the controller updates; dist (N or 1, T, ND) disturbances per plant
+    step (T = 1: constant); dt [s]; n_steps plant steps; ctrl_every plant steps per
+    controller update; record_every plant steps per output row. ``out``
+    (rotorlab.sim.outputs.Outputs) is written in place.
+    """
+    n_blocks = (x0.shape[0] + LANES - 1) // LANES
+    for b in prange(n_blocks):
+        fly_block(b, x0, params, gains, refs, dist, dt, n_steps, ctrl_every, record_every, out)

@@ -1,0 +1,37 @@
+"""Array arithmetic of the fixed-step integrators over a block (NX, L), vectorised.
+
+RK4 is unrolled in the kernels (:mod:`rotorlab.sim.kernel_template`); these are its
+stage and update sums, with the same operation order as the textbook tableau:
+stage x + (h a) k, update x + h (b1 k1 + b2 k2 + b3 k3 + b4 k4).
+"""
+
+from __future__ import annotations
+
+from ..dynamics.jit import block_jit
+
+B1 = 1.0 / 6.0
+B2 = 1.0 / 3.0
+
+
+@block_jit
+def stage(X, K, ha, XT):
+    """XT = X + ha K (all (NX, L))."""
+    for n in range(X.shape[0]):
+        for j in range(X.shape[1]):
+            XT[n, j] = X[n, j] + ha * K[n, j]
+
+
+@block_jit
+def rk4_update(X, K1, K2, K3, K4, h):
+    """X += h (K1 / 6 + K2 / 3 + K3 / 3 + K4 / 6), in place."""
+    for n in range(X.shape[0]):
+        for j in range(X.shape[1]):
+            X[n, j] += h * (B1 * K1[n, j] + B2 * K2[n, j] + B2 * K3[n, j] + B1 * K4[n, j])
+
+
+@block_jit
+def euler_update(X, K1, h):
+    """X += h K1, in place."""
+    for n in range(X.shape[0]):
+        for j in range(X.shape[1]):
+            X[n, j] += h * K1[n, j]
