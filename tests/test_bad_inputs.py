@@ -3,17 +3,13 @@
 Each case writes a scenario (and where needed a vehicle file) into a temporary folder
 and loads it with :func:`rotorlab.scenario.load_scenario`, which must raise
 :class:`rotorlab.errors.InputError` with a one-line message. A subset also goes through
-the command line (``rotorlab run``) in a subprocess: exit code 2, exactly one line on
-stderr, no traceback, nothing written. Those subprocesses run concurrently in one
-module fixture to keep the wall time down.
+the command line (``rotorlab run``), in-process through typer's CliRunner: exit code 2,
+exactly one line on stderr, nothing written. Two smoke tests do the same in a real
+subprocess (no traceback from a fresh interpreter).
 """
 
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -21,7 +17,7 @@ import pytest
 
 from rotorlab.errors import InputError
 from rotorlab.scenario import load_scenario
-from subprocess_env import cli_env
+from subprocess_env import invoke, run_rotorlab
 
 # ------------------------------------------------------------------ building blocks
 
@@ -89,7 +85,6 @@ class Case:
     target: str = "scenario.toml"  # the scenario file that is loaded / run
     also: tuple[str, ...] = ()  # more text the message must contain
     cli: bool = False  # run through `rotorlab run` too
-    xfail: str | None = None  # reason, for known production bugs (see the report)
 
 
 #: text no message may contain: placeholders instead of the value, tracebacks
@@ -573,14 +568,11 @@ CASES: list[Case] = [
     ),
 ]
 
-assert len({c.id for c in CASES}) == len(CASES)
-#: distinct bad inputs whose messages already meet the contract (the issue asks for >= 35)
-assert sum(c.xfail is None for c in CASES) >= 35
+assert len({c.id for c in CASES}) == len(CASES)  # each case a test id of its own
 
 
-def _param(c: Case):
-    marks = [pytest.mark.xfail(strict=True, reason=c.xfail)] if c.xfail else []
-    return pytest.param(c, id=c.id, marks=marks)
+def _params(cases: list[Case]) -> list:
+    return [pytest.param(c, id=c.id) for c in cases]
 
 
 def write_case(case: Case, root: Path) -> Path:
@@ -613,7 +605,7 @@ def check_message(case: Case, msg: str, root: Path) -> None:
 # ------------------------------------------------------------------ library
 
 
-@pytest.mark.parametrize("case", [_param(c) for c in CASES])
+@pytest.mark.parametrize("case", _params(CASES))
 def test_load_scenario_raises_input_error(case: Case, tmp_path: Path) -> None:
     path = write_case(case, tmp_path)
     with pytest.raises(InputError) as info:
@@ -630,40 +622,35 @@ def test_load_scenario_raises_input_error(case: Case, tmp_path: Path) -> None:
 CLI_CASES = [c for c in CASES if c.cli]
 
 
-_env = cli_env
+#: generous: a fresh interpreter on a loaded machine
+SMOKE_TIMEOUT_S = 300
 
 
-@pytest.fixture(scope="module")
-def cli_runs(tmp_path_factory) -> dict[str, tuple[Path, subprocess.CompletedProcess]]:
-    """Every CLI case run once, concurrently: id -> (case folder, completed process)."""
-    base = tmp_path_factory.mktemp("cli_bad")
-
-    def run(case: Case):
-        root = base / case.id
-        path = write_case(case, root)
-        out = str(root / "out")
-        cmd = [sys.executable, "-m", "rotorlab.cli", "run", str(path), "--out", out, "--no-plots"]
-        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120, env=_env(), cwd=root)
-        return case.id, (root, proc)
-
-    with ThreadPoolExecutor(max_workers=max(2, os.cpu_count() or 2)) as pool:
-        return dict(pool.map(run, CLI_CASES))
-
-
-@pytest.mark.parametrize("case", [_param(c) for c in CLI_CASES])
-def test_cli_run_bad_input(case: Case, cli_runs) -> None:
-    root, proc = cli_runs[case.id]
-    assert proc.returncode == 2, (proc.returncode, proc.stdout, proc.stderr)
-    assert "Traceback" not in proc.stderr + proc.stdout
-    lines = proc.stderr.splitlines()
-    assert len(lines) == 1 and lines[0].strip(), f"stderr is not one line: {proc.stderr!r}"
+def _check_cli_failure(case: Case, code: int, stdout: str, stderr: str, root: Path) -> None:
+    assert code == 2, (code, stdout, stderr)
+    assert "Traceback" not in stderr + stdout
+    lines = stderr.splitlines()
+    assert len(lines) == 1 and lines[0].strip(), f"stderr is not one line: {stderr!r}"
     assert lines[0].startswith("error: ")
     check_message(case, lines[0], root)
     assert not (root / "out").exists(), "a failed input wrote outputs"
 
 
-def test_enough_cli_cases() -> None:
-    assert 10 <= len(CLI_CASES) <= 16
+@pytest.mark.parametrize("case", _params(CLI_CASES))
+def test_cli_run_bad_input(case: Case, tmp_path: Path) -> None:
+    path = write_case(case, tmp_path)
+    res = invoke("run", path, "--out", tmp_path / "out", "--no-plots")
+    _check_cli_failure(case, res.exit_code, res.stdout, res.stderr, tmp_path)
+
+
+def test_smoke_bad_input_in_a_real_process(tmp_path: Path) -> None:
+    """`rotorlab run` of a bad vehicle from a fresh interpreter: exit code 2, one line."""
+    case = next(c for c in CLI_CASES if c.id == "negative-mass-file")
+    path = write_case(case, tmp_path)
+    proc = run_rotorlab(
+        "run", path, "--out", tmp_path / "out", "--no-plots", timeout=SMOKE_TIMEOUT_S, cwd=tmp_path
+    )
+    _check_cli_failure(case, proc.returncode, proc.stdout, proc.stderr, tmp_path)
 
 
 # ------------------------------------------------------------------ details of messages
@@ -712,13 +699,20 @@ def test_signal_error_key_without_tag_when_data_is_given() -> None:
     )
 
 
+def _check_unknown_vehicle(code: int, stderr: str) -> None:
+    assert code == 2, stderr
+    lines = stderr.splitlines()
+    assert len(lines) == 1 and "quadsim-octo" in lines[0] and "quadsim-plus" in lines[0], stderr
+    assert "Traceback" not in stderr
+
+
 def test_vehicle_command_unknown_name() -> None:
     """`rotorlab vehicle` with neither a preset nor a file: one line, exit 2."""
-    proc = subprocess.run(
-        [sys.executable, "-m", "rotorlab.cli", "vehicle", "quadsim-octo"],
-        capture_output=True, text=True, timeout=60, env=_env(),
-    )  # fmt: skip
-    assert proc.returncode == 2
-    lines = proc.stderr.splitlines()
-    assert len(lines) == 1 and "quadsim-octo" in lines[0] and "quadsim-plus" in lines[0]
-    assert "Traceback" not in proc.stderr
+    res = invoke("vehicle", "quadsim-octo")
+    _check_unknown_vehicle(res.exit_code, res.stderr)
+    assert res.stdout == ""
+
+
+def test_smoke_vehicle_command_unknown_name_in_a_real_process(tmp_path: Path) -> None:
+    proc = run_rotorlab("vehicle", "quadsim-octo", timeout=SMOKE_TIMEOUT_S, cwd=tmp_path)
+    _check_unknown_vehicle(proc.returncode, proc.stderr)

@@ -1,18 +1,16 @@
-"""The ``rotorlab`` command line end to end, in subprocesses, on every shipped example.
+"""The ``rotorlab`` command line end to end on every shipped example.
 
-All subprocesses of this module run once, concurrently, in one module fixture
-(:func:`runs`); the tests then check what each one printed and wrote. The Python API
-round trip (load_scenario, simulate, Result.to_csv, io.read_result_csv) runs in-process.
+Each test runs the commands it checks itself, in-process through typer's CliRunner
+(:func:`subprocess_env.invoke`: the real exit code, stdout and stderr apart). Two smoke
+tests run the installed command in a real subprocess, each under its own timeout. The
+Python API round trip (load_scenario, simulate, Result.to_csv, io.read_result_csv) runs
+in-process too.
 """
 
 from __future__ import annotations
 
 import math
-import os
-import subprocess
-import sys
 import tomllib
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -20,8 +18,9 @@ import pytest
 
 import rotorlab
 from rotorlab.io import read_result_csv
+from rotorlab.units import rad_s_to_rpm
 from rotorlab.vehicle import PRESETS, load_vehicle, parse_vehicle, preset_path
-from subprocess_env import cli_env
+from subprocess_env import invoke, run_rotorlab
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -90,69 +89,14 @@ z_m = 0.5
 """
 
 
-_env = cli_env
+#: generous: the first run of a session may compile the kernel (numba) on a loaded machine
+SMOKE_TIMEOUT_S = 600
 
 
-def _rotorlab(*args: str, cwd: Path) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "rotorlab.cli", *args],
-        capture_output=True, text=True, timeout=300, env=_env(), cwd=cwd,
-    )  # fmt: skip
-
-
-def _script(*args: str, cwd: Path) -> subprocess.CompletedProcess:
-    """Through the installed console script when it sits next to the interpreter."""
-    exe = Path(sys.executable).parent / "rotorlab"
-    cmd = [str(exe), *args] if exe.is_file() else [sys.executable, "-m", "rotorlab.cli", *args]
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=300, env=_env(), cwd=cwd)
-
-
-@pytest.fixture(scope="module")
-def runs(tmp_path_factory) -> dict[tuple[str, str], tuple[Path, subprocess.CompletedProcess]]:
-    """Every subprocess of this module, run concurrently: (kind, name) -> (folder, process)."""
-    base = tmp_path_factory.mktemp("cli")
-    (base / "diverging.toml").write_text(DIVERGING)
-    (base / "short.toml").write_text(SHORT)
-    (base / "a_file").write_text("not a folder\n")
-    jobs = {}
-    # longest first, so that the pool finishes together
-    for ex in sorted(EXAMPLES, key=lambda p: -tomllib.loads(p.read_text())["duration_s"]):
-        out = base / ex.stem
-        jobs["example", ex.stem] = (
-            out,
-            lambda ex=ex, out=out: _rotorlab("run", str(ex), "--out", str(out), cwd=base),
-        )
-    for name in PRESETS:
-        jobs["vehicle", name] = (base, lambda name=name: _script("vehicle", name, cwd=base))
-    preset_file = preset_path("qball-x4")
-    jobs["vehicle", "file"] = (base, lambda: _rotorlab("vehicle", str(preset_file), cwd=base))
-    out = base / "diverging"
-    jobs["diverging", ""] = (out, lambda: _rotorlab("run", "diverging.toml", "--out", str(out), cwd=base))
-    cmp_out = base / "compare"
-    jobs["compare", ""] = (
-        cmp_out,
-        lambda: _rotorlab("compare-models", "short.toml", "--out", str(cmp_out), cwd=base),
-    )
-    jobs["out-is-file", ""] = (
-        base,
-        lambda: _rotorlab("run", "short.toml", "--out", str(base / "a_file"), "--no-plots", cwd=base),
-    )
-
-    def go(item):
-        key, (folder, fn) = item
-        return key, (folder, fn())
-
-    # one run first and alone: it compiles the kernel into numba's on-disk cache (about
-    # 30 s after any change to the package's source) that all the others then load
-    no_plots = base / "no_plots"
-    first = (
-        ("no-plots", ""),
-        (no_plots, lambda: _rotorlab("run", "short.toml", "--out", str(no_plots), "--no-plots", cwd=base)),
-    )
-    done = dict([go(first)])
-    with ThreadPoolExecutor(max_workers=max(2, os.cpu_count() or 2)) as pool:
-        done.update(pool.map(go, jobs.items()))
-    return done
+def _write(folder: Path, name: str, text: str) -> Path:
+    path = folder / name
+    path.write_text(text)
+    return path
 
 
 def _read_csv(path: Path) -> tuple[list[str], np.ndarray]:
@@ -199,24 +143,27 @@ def test_examples_are_shipped() -> None:
     assert {"free_fall", "quadsim_demo", "tumble", "diamond_path", "canal_pd"} <= set(EXAMPLE_NAMES)
 
 
-@pytest.mark.parametrize("name", EXAMPLE_NAMES)
-def test_example_runs(name: str, runs) -> None:
-    out, proc = runs["example", name]
-    assert proc.returncode == 0, proc.stderr
-    assert "Traceback" not in proc.stdout + proc.stderr
-    assert "error" not in proc.stderr.lower(), proc.stderr
-    ex = _example(name)
-    assert f"{ex.get('name', name)}: ok" in proc.stdout  # the summary table's title
+def _run_ok(*args: object):
+    """``rotorlab ARGS`` in-process; it must succeed with nothing on stderr."""
+    res = invoke(*args)
+    assert res.exit_code == 0, (res.exit_code, res.stdout, res.stderr)
+    assert res.stderr == "", res.stderr
+    return res
+
+
+def _run_example(name: str, out: Path, *options: str):
+    return _run_ok("run", ROOT / "examples" / f"{name}.toml", "--out", out, *options)
+
+
+def _check_summary(name: str, ex: dict, stdout: str, out: Path) -> None:
+    assert f"{ex.get('name', name)}: ok" in stdout  # the summary table's title
     for row in ("final z", "final psi", "max tilt", "motor saturation time"):
-        assert row in proc.stdout
-    assert f"to {out}" in " ".join(proc.stdout.split())
+        assert row in stdout, row
+    assert "".join(f"to {out}".split()) in "".join(stdout.split())  # long paths wrap anywhere
+    assert "wrote " in stdout
 
 
-@pytest.mark.parametrize("name", EXAMPLE_NAMES)
-def test_example_result_csv(name: str, runs) -> None:
-    out, proc = runs["example", name]
-    assert proc.returncode == 0, proc.stderr
-    ex = _example(name)
+def _check_result_csv(ex: dict, out: Path) -> None:
     header, data = _read_csv(out / "result.csv")
     assert header == _expected_header(ex)
     assert data.shape == (_expected_rows(ex), len(header))
@@ -228,15 +175,20 @@ def test_example_result_csv(name: str, runs) -> None:
         np.testing.assert_allclose(
             cols[f"rpm{i}"], cols[f"omega{i}"] * 60 / (2 * math.pi), rtol=1e-8, atol=1e-6
         )
+    # the first row is the initial condition the file asks for
+    row = dict(zip(header, data[0], strict=True))
+    state, rotors = _expected_initial(ex)
+    assert row["t"] == 0.0
+    for n, v in state.items():
+        assert row[n] == pytest.approx(v, abs=1e-8), n
+    for i in range(4):
+        assert row[f"omega{i + 1}"] == pytest.approx(rotors[i], rel=1e-8, abs=1e-8)
 
 
-@pytest.mark.parametrize("name", EXAMPLE_NAMES)
-def test_example_result16_csv(name: str, runs) -> None:
-    out, proc = runs["example", name]
-    assert proc.returncode == 0, proc.stderr
+def _check_result16_csv(ex: dict, out: Path) -> None:
     header, data = _read_csv(out / "result16.csv")
     assert tuple(header) == CANAL16
-    assert data.shape == (_expected_rows(_example(name)), 16)
+    assert data.shape == (_expected_rows(ex), 16)
     assert np.all(np.isfinite(data))
     h, full = _read_csv(out / "result.csv")
     c = dict(zip(h, full.T, strict=True))
@@ -247,18 +199,27 @@ def test_example_result16_csv(name: str, runs) -> None:
         np.testing.assert_allclose(c16[f"w{i}"], c[f"omega{i}"], rtol=1e-8, atol=1e-9)
 
 
-@pytest.mark.parametrize("name", EXAMPLE_NAMES)
-def test_example_plots(name: str, runs) -> None:
-    out, proc = runs["example", name]
-    assert proc.returncode == 0, proc.stderr
+def _check_plots(ex: dict, out: Path) -> None:
     expected = {"attitude.png", "altitude.png", "motors.png", "path3d.png"}
-    if _example(name).get("controller", {}).get("type") in POSITION_LOOPS:
+    if ex.get("controller", {}).get("type") in POSITION_LOOPS:
         expected.add("position.png")
     assert expected <= {p.name for p in out.glob("*.png")}
     for png in expected:
         data = (out / png).read_bytes()
         assert data[:8] == PNG_SIGNATURE and len(data) > 5000, png
-    assert "wrote " in proc.stdout
+
+
+@pytest.mark.parametrize("name", EXAMPLE_NAMES)
+def test_example(name: str, tmp_path: Path) -> None:
+    """`rotorlab run EXAMPLE`: the summary, both CSV files (first row: the initial
+    condition) and the plots, from one run of this test's own."""
+    out = tmp_path / name
+    res = _run_example(name, out)
+    ex = _example(name)
+    _check_summary(name, ex, res.stdout, out)
+    _check_result_csv(ex, out)
+    _check_result16_csv(ex, out)
+    _check_plots(ex, out)
 
 
 def _expected_initial(ex: dict) -> tuple[dict[str, float], np.ndarray]:
@@ -291,33 +252,18 @@ def _expected_initial(ex: dict) -> tuple[dict[str, float], np.ndarray]:
     return state, rotors
 
 
-@pytest.mark.parametrize("name", EXAMPLE_NAMES)
-def test_example_first_row_is_the_initial_condition(name: str, runs) -> None:
-    out, proc = runs["example", name]
-    assert proc.returncode == 0, proc.stderr
-    header, data = _read_csv(out / "result.csv")
-    row = dict(zip(header, data[0], strict=True))
-    state, rotors = _expected_initial(_example(name))
-    assert row["t"] == 0.0
-    for n, v in state.items():
-        assert row[n] == pytest.approx(v, abs=1e-8), n
-    for i in range(4):
-        assert row[f"omega{i + 1}"] == pytest.approx(rotors[i], rel=1e-8, abs=1e-8)
-
-
 def test_quadsim_hover_speed_is_4108_rpm() -> None:
-    """The hover speed the initial rows use, from the kit's numbers by hand."""
+    """The hover speed the initial rows use, against the kit's numbers by hand."""
     m, g, ct_rpm = 1.023, 9.81, 1.4865e-7
     hover_rpm = math.sqrt(m * g / (4 * ct_rpm))
-    assert round(hover_rpm) == 4108
-    assert load_vehicle("quadsim-plus").hover_speed_rad_s == pytest.approx(
-        hover_rpm * 2 * math.pi / 60, rel=1e-9
-    )
+    v = load_vehicle("quadsim-plus")
+    assert round(rad_s_to_rpm(v.hover_speed_rad_s)) == 4108
+    assert v.hover_speed_rad_s == pytest.approx(hover_rpm * 2 * math.pi / 60, rel=1e-9)
 
 
-def test_free_fall_is_parabolic(runs) -> None:
-    out, proc = runs["example", "free_fall"]
-    assert proc.returncode == 0, proc.stderr
+def test_free_fall_is_parabolic(tmp_path: Path) -> None:
+    out = tmp_path / "free_fall"
+    _run_example("free_fall", out, "--no-plots")
     header, data = _read_csv(out / "result.csv")
     c = dict(zip(header, data.T, strict=True))
     ex = _example("free_fall")
@@ -331,10 +277,10 @@ def test_free_fall_is_parabolic(runs) -> None:
     assert c["z"][-1] == pytest.approx(100 - 0.5 * 9.81 * 16, abs=1e-6)
 
 
-def test_quadsim_demo_commands_in_si(runs) -> None:
+def test_quadsim_demo_commands_in_si(tmp_path: Path) -> None:
     """z_ft = 10 is flown as 3.048 m; the 45 deg yaw step arrives at 7 s (radians in the file)."""
-    out, proc = runs["example", "quadsim_demo"]
-    assert proc.returncode == 0, proc.stderr
+    out = tmp_path / "quadsim_demo"
+    _run_example("quadsim_demo", out, "--no-plots")
     header, data = _read_csv(out / "result.csv")
     c = dict(zip(header, data.T, strict=True))
     np.testing.assert_allclose(c["cmd_z"], 3.048, rtol=0, atol=1e-12)
@@ -346,9 +292,9 @@ def test_quadsim_demo_commands_in_si(runs) -> None:
     )
 
 
-def test_no_plots_writes_only_the_csv_files(runs) -> None:
-    out, proc = runs["no-plots", ""]
-    assert proc.returncode == 0, proc.stderr
+def test_no_plots_writes_only_the_csv_files(tmp_path: Path) -> None:
+    out = tmp_path / "no_plots"
+    _run_ok("run", _write(tmp_path, "short.toml", SHORT), "--out", out, "--no-plots")
     names = {p.name for p in out.iterdir()}
     assert {"result.csv", "result16.csv"} <= names
     assert not [n for n in names if n.endswith(".png")]
@@ -359,10 +305,8 @@ def test_no_plots_writes_only_the_csv_files(runs) -> None:
 # ------------------------------------------------------------------ rotorlab vehicle
 
 
-def test_vehicle_quadsim_plus_facts(runs) -> None:
-    _, proc = runs["vehicle", "quadsim-plus"]
-    assert proc.returncode == 0, proc.stderr
-    text = proc.stdout
+def test_vehicle_quadsim_plus_facts() -> None:
+    text = _run_ok("vehicle", "quadsim-plus").stdout
     assert "4108 RPM" in text  # hover speed
     assert "38.9 %" in text  # hover throttle
     assert "4.84" in text  # thrust to weight
@@ -372,34 +316,31 @@ def test_vehicle_quadsim_plus_facts(runs) -> None:
 
 
 @pytest.mark.parametrize("name", PRESETS)
-def test_vehicle_every_preset(name: str, runs) -> None:
-    _, proc = runs["vehicle", name]
-    assert proc.returncode == 0, proc.stderr
-    assert "Traceback" not in proc.stderr
-    assert name in proc.stdout
+def test_vehicle_every_preset(name: str) -> None:
+    text = _run_ok("vehicle", name).stdout
+    assert name in text
     for fact in ("mass", "hover speed", "thrust/weight", "mixer A", "inverse mixer"):
-        assert fact in proc.stdout, fact
+        assert fact in text, fact
     v = load_vehicle(name)
-    assert f"{v.hover_speed_rad_s * 60 / (2 * math.pi):.0f} RPM" in proc.stdout
-    assert f"{v.thrust_to_weight:.2f}" in proc.stdout
+    assert f"{v.hover_speed_rad_s * 60 / (2 * math.pi):.0f} RPM" in text
+    assert f"{v.thrust_to_weight:.2f}" in text
 
 
-def test_vehicle_by_file(runs) -> None:
-    _, proc = runs["vehicle", "file"]
-    assert proc.returncode == 0, proc.stderr
-    assert "qball-x4" in proc.stdout
-    _, by_name = runs["vehicle", "qball-x4"]
-    assert proc.stdout == by_name.stdout
+def test_vehicle_by_file() -> None:
+    by_file = _run_ok("vehicle", preset_path("qball-x4")).stdout
+    assert "qball-x4" in by_file
+    assert by_file == _run_ok("vehicle", "qball-x4").stdout
 
 
 # ------------------------------------------------------------------ a run that stops
 
 
-def test_diverging_run_stops_and_keeps_what_it_flew(runs) -> None:
-    out, proc = runs["diverging", ""]
-    assert proc.returncode == 1, (proc.stdout, proc.stderr)
-    assert "Traceback" not in proc.stdout + proc.stderr
-    err = " ".join(proc.stderr.split())
+def test_diverging_run_stops_and_keeps_what_it_flew(tmp_path: Path) -> None:
+    out = tmp_path / "diverging"
+    res = invoke("run", _write(tmp_path, "diverging.toml", DIVERGING), "--out", out)
+    assert res.exit_code == 1, (res.stdout, res.stderr)
+    assert len(res.stderr.strip().splitlines()) == 1, res.stderr  # the reason, on one line
+    err = " ".join(res.stderr.split())
     assert "singular" in err and "quaternion" in err, err
     header, data = _read_csv(out / "result.csv")
     assert header[:13] == ["t", *STATE]
@@ -412,37 +353,31 @@ def test_diverging_run_stops_and_keeps_what_it_flew(runs) -> None:
     _, data16 = _read_csv(out / "result16.csv")
     assert data16.shape == (len(data), 16)
     assert np.all(np.isfinite(data16))
-    assert "euler-singularity" in proc.stdout  # the summary's title shows the status
-
-
-def test_diverging_message_is_one_line(runs) -> None:
-    _, proc = runs["diverging", ""]
-    assert len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+    assert "euler-singularity" in res.stdout  # the summary's title shows the status
 
 
 # ------------------------------------------------------------------ compare-models
 
 
-def test_compare_models(runs) -> None:
-    out, proc = runs["compare", ""]
-    assert proc.returncode == 0, proc.stderr
-    assert "Traceback" not in proc.stdout + proc.stderr
+def test_compare_models(tmp_path: Path) -> None:
+    out = tmp_path / "compare"
+    res = _run_ok("compare-models", _write(tmp_path, "short.toml", SHORT), "--out", out)
     png = out / "compare.png"
     assert png.read_bytes()[:8] == PNG_SIGNATURE
     rows = int(round(0.5 / 0.001)) + 1
     for model in MODELS:
-        assert model in proc.stdout, model
+        assert model in res.stdout, model
         header, data = _read_csv(out / f"result_{model}.csv")
         assert header[:13] == ["t", *STATE]
         assert data.shape[0] == rows, model
         assert np.all(np.isfinite(data))
     # the body-frame model deviates from itself by exactly zero
     table = {}
-    for line in proc.stdout.splitlines():
+    for line in res.stdout.splitlines():
         cells = line.replace("\u2502", " ").replace("|", " ").split()
         if cells and cells[0] in MODELS:
             table[cells[0]] = cells[1:]
-    assert set(table) == set(MODELS), proc.stdout
+    assert set(table) == set(MODELS), res.stdout
     assert table["body"] == ["ok", "0", "0", "0", "0"]
     assert all(cells[0] == "ok" for cells in table.values())
     # the hybrid and quaternion models are exact rewrites of the body-frame model
@@ -455,18 +390,48 @@ def test_compare_models(runs) -> None:
 # ------------------------------------------------------------------ user mistakes on the command line
 
 
-def test_out_is_a_file_is_a_user_error(runs) -> None:
-    _, proc = runs["out-is-file", ""]
-    assert proc.returncode == 2, proc.stderr[-400:]
-    assert "Traceback" not in proc.stderr
-    assert len(proc.stderr.strip().splitlines()) == 1
+def test_out_is_a_file_is_a_user_error(tmp_path: Path) -> None:
+    a_file = _write(tmp_path, "a_file", "not a folder\n")
+    res = invoke("run", _write(tmp_path, "short.toml", SHORT), "--out", a_file, "--no-plots")
+    assert res.exit_code == 2, res.stderr[-400:]
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: --out "), res.stderr
+    assert str(a_file) in lines[0]
+    assert a_file.read_text() == "not a folder\n"
 
 
 def test_help_lists_the_commands() -> None:
-    proc = _rotorlab("--help", cwd=ROOT)
-    assert proc.returncode == 0
+    res = invoke("--help")
+    assert res.exit_code == 0
+    for cmd in ("run", "vehicle", "compare-models", "sweep", "animate", "linearize", "tune", "validate"):
+        assert cmd in res.stdout, cmd
+
+
+# ------------------------------------------------------------------ smoke tests: real processes
+
+
+def test_smoke_help_in_a_real_process() -> None:
+    """The installed command starts and lists its commands."""
+    proc = run_rotorlab("--help", timeout=SMOKE_TIMEOUT_S, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr
     for cmd in ("run", "vehicle", "compare-models"):
         assert cmd in proc.stdout
+
+
+def test_smoke_run_example_in_a_real_process(tmp_path: Path) -> None:
+    """`rotorlab run` of a shipped example from a fresh interpreter: exit 0, the summary,
+    the CSV files, no traceback."""
+    out = tmp_path / "free_fall"
+    proc = run_rotorlab(
+        "run", ROOT / "examples" / "free_fall.toml", "--out", out, "--no-plots",
+        timeout=SMOKE_TIMEOUT_S, cwd=tmp_path,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    assert "Traceback" not in proc.stdout + proc.stderr
+    ex = _example("free_fall")
+    _check_summary("free_fall", ex, proc.stdout, out)
+    _check_result_csv(ex, out)
+    assert not list(out.glob("*.png"))
 
 
 # ------------------------------------------------------------------ Python API

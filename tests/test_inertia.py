@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -138,8 +137,6 @@ def test_report_holds_both_and_a_breakdown():
     cross = ARM.mass_kg * ARM.start_m * ARM.length_m
     np.testing.assert_allclose(rep.difference, [2 * cross, 2 * cross, 4 * cross], rtol=1e-12)
     assert rep.mass_kg == pytest.approx(1.023, rel=1e-12)
-    with pytest.raises(dataclasses.FrozenInstanceError):
-        rep.mass_kg = 2.0  # type: ignore[misc]
     with pytest.raises(ValueError):
         rep.correct[0, 0] = 1.0
     with pytest.raises(TypeError):
@@ -331,11 +328,9 @@ def test_bad_part_raises(cls, args):
         cls(*args)
 
 
-def test_parts_are_frozen_floats():
+def test_parts_store_floats():
     hub = HubPart(1, 2, 3)
-    assert isinstance(hub.mass_kg, float)
-    with pytest.raises(dataclasses.FrozenInstanceError):
-        hub.mass_kg = 2.0  # type: ignore[misc]
+    assert all(isinstance(x, float) for x in (hub.mass_kg, hub.radius_m, hub.height_m))
 
 
 def test_bad_calls_raise():

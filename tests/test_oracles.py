@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -13,46 +12,78 @@ from rotorlab.linearize import input_names, jacobians, state_names
 from rotorlab.oracles import ORACLES, OracleResult
 from rotorlab.vehicle import load_vehicle
 
+#: The tolerance of every oracle, pinned here as a literal (copied from the reference in
+#: src/rotorlab/oracles.py, with the error measured when it was pinned), so that loosening
+#: a tolerance there makes these tests fail. Oracle function: (MODEL.md section 8 item,
+#: result name, tolerance).
+PINNED: dict = {
+    # 1. hover drift [m]; measured 1.2e-10
+    oracles.hover_drift: (1, "hover-drift", 1e-9),
+    # 2. free fall [m]; measured 5.6e-11
+    oracles.free_fall: (2, "free-fall", 1e-9),
+    # 2. tumbling free fall, world position [m]; measured 1.2e-10
+    oracles.free_fall_tumbling: (2, "free-fall-tumbling", 1e-8),
+    # 3. torque-free energy / momentum drift (relative); measured 1.4e-11
+    oracles.torque_free_conservation: (3, "torque-free-conservation", 1e-6),
+    # 3. intermediate axis: 1 + min cos; measured 1.3e-4
+    oracles.torque_free_intermediate_axis_flips: (3, "torque-free-intermediate-flips", 0.1),
+    # 3. extreme axes: max angle to the spin axis [rad]; measured 0.040
+    oracles.torque_free_extreme_axes_stable: (3, "torque-free-extreme-axes-stable", 0.1),
+    # 4. body vs hybrid, max state difference; measured 5.6e-13
+    oracles.body_vs_hybrid: (4, "body-vs-hybrid", 1e-9),
+    # 4. quaternion vs body, max state difference; measured 8.4e-14
+    oracles.quaternion_vs_body: (4, "quaternion-vs-body", 1e-9),
+    # 5. simplified model, |p - 2|; measured 4.7e-3
+    oracles.simplified_convergence: (5, "simplified-convergence", 0.2),
+    # 5. hover-linear model, |p - 2|; measured 5.4e-3
+    oracles.hover_linear_convergence: (5, "hover-linear-convergence", 0.2),
+    # 6. mixer round trip (scaled); measured 2.5e-15
+    oracles.mixer_round_trip: (6, "mixer-round-trip", 1e-12),
+    # 6. preset mixers against their sources (relative); measured 3.1e-17
+    oracles.mixer_presets_match_sources: (6, "mixer-presets-match-sources", 1e-12),
+    # 7. hover Jacobians against lecture eq 46 (relative); measured 1.1e-10
+    oracles.linearisation_structure: (7, "linearisation-structure", 1e-6),
+    # 7. open-loop eigenvalues at hover [1/s]; measured 0
+    oracles.linearisation_eigenvalues: (7, "linearisation-eigenvalues", 1e-6),
+    # 8. RK4, |order - 4|; measured 0.033
+    oracles.rk4_order: (8, "rk4-order", 0.2),
+    # 9. motor lag, fraction reached at tau_m; measured 3.1e-11
+    oracles.motor_lag: (9, "motor-lag", 1e-6),
+    # 10. component inertia, correct formula [last published digits]; measured 0.37
+    oracles.inertia_components_correct: (10, "inertia-components-correct", 0.5),
+    # 10. component inertia, kit formula [last published digits]; measured 0.34
+    oracles.inertia_components_kit: (10, "inertia-components-kit", 0.5),
+    # 10. point masses against the formulas (relative); measured 4.8e-5
+    oracles.inertia_point_masses: (10, "inertia-point-masses", 5e-4),
+}
+
 
 @pytest.mark.parametrize("oracle", ORACLES, ids=[f.__name__ for f in ORACLES])
-def test_oracle_passes(oracle):
+def test_oracle_passes_within_the_pinned_tolerance(oracle):
+    _, name, tolerance = PINNED[oracle]
     res = oracle()
     assert isinstance(res, OracleResult)
-    assert math.isfinite(res.measured) and math.isfinite(res.tolerance)
-    assert res.passed, f"{res.name}: {res.measured:.4g} vs tolerance {res.tolerance:.4g}: {res.detail}"
-    assert res.name and res.description and res.detail
+    assert res.name == name
+    assert res.tolerance == tolerance, f"{name}: tolerance {res.tolerance:g}, pinned here {tolerance:g}"
+    assert math.isfinite(res.measured)
+    assert res.measured <= tolerance, f"{name}: {res.measured:.4g} vs pinned {tolerance:g}: {res.detail}"
+    assert res.passed, f"{name}: {res.measured:.4g} vs tolerance {res.tolerance:.4g}: {res.detail}"
+    assert res.description and res.detail
 
 
-def test_oracle_result_is_frozen():
-    res = OracleResult("n", "d", 1.0, 2.0, True, "x")
-    with pytest.raises(dataclasses.FrozenInstanceError):
-        res.passed = False  # type: ignore[misc]
-
-
-def test_oracles_cover_model_md_items_and_names_are_unique():
-    by_item = {
-        1: [oracles.hover_drift],
-        2: [oracles.free_fall, oracles.free_fall_tumbling],
-        3: [oracles.torque_free_conservation, oracles.torque_free_intermediate_axis_flips,
-            oracles.torque_free_extreme_axes_stable],
-        4: [oracles.body_vs_hybrid, oracles.quaternion_vs_body],
-        5: [oracles.simplified_convergence, oracles.hover_linear_convergence],
-        6: [oracles.mixer_round_trip, oracles.mixer_presets_match_sources],
-        7: [oracles.linearisation_structure, oracles.linearisation_eigenvalues],
-        8: [oracles.rk4_order],
-        9: [oracles.motor_lag],
-        10: [oracles.inertia_components_correct, oracles.inertia_components_kit,
-             oracles.inertia_point_masses],
-    }
-    listed = [f for fs in by_item.values() for f in fs]
-    assert set(listed) == set(ORACLES) and len(listed) == len(ORACLES)
+def test_oracles_cover_model_md_items_in_order():
+    """Every oracle is pinned, items 1 to 10 are all covered, ORACLES runs them in item order."""
+    assert set(PINNED) == set(ORACLES) and len(PINNED) == len(ORACLES)
+    items = [PINNED[f][0] for f in ORACLES]
+    assert items == sorted(items) and set(items) == set(range(1, 11))
+    names = [PINNED[f][1] for f in ORACLES]
+    assert len(set(names)) == len(names)
 
 
 def test_run_all_returns_one_result_per_oracle():
     results = oracles.run_all()
-    assert len(results) == len(ORACLES)
-    names = [r.name for r in results]
-    assert len(set(names)) == len(names)
+    assert [r.name for r in results] == [PINNED[f][1] for f in ORACLES]
+    assert [r.tolerance for r in results] == [PINNED[f][2] for f in ORACLES]
     assert all(r.passed for r in results), [r.name for r in results if not r.passed]
 
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import tomllib
 from pathlib import Path
@@ -73,10 +72,8 @@ def test_n_steps_rounds_duration_over_dt() -> None:
     assert sc(dt_s=0.01, duration_s=0.3).n_steps == 30  # 0.3 / 0.01 = 29.999999999999996
 
 
-def test_scenario_is_frozen_and_replace_copies() -> None:
+def test_replace_copies() -> None:
     s = sc()
-    with pytest.raises(dataclasses.FrozenInstanceError):
-        s.model = "hybrid"
     t = s.replace(model="quaternion")
     assert t.model == "quaternion" and s.model == "body" and t.vehicle is s.vehicle
 

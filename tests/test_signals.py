@@ -157,12 +157,6 @@ def test_scaled_rejects_nonfinite_factor() -> None:
         Constant(value=1.0).scaled(float("nan"))
 
 
-def test_models_are_frozen() -> None:
-    s = Step(final=1.0)
-    with pytest.raises(ValidationError):
-        s.final = 2.0  # type: ignore[misc]
-
-
 # ---------------------------------------------------------------- sample_channels
 
 

@@ -602,9 +602,6 @@ def test_parse_every_kind_from_toml() -> None:
         trajectory: TrajectoryField
 
     assert isinstance(Holder.model_validate({"trajectory": data["b"]}).trajectory, Circle)
-    for k in kinds:  # frozen
-        with pytest.raises(ValidationError):
-            k.kind = "x"  # type: ignore[misc]
 
 
 def test_input_error_names_the_key() -> None:

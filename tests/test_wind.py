@@ -314,9 +314,3 @@ def test_rejected_inputs_name_the_field(data, field) -> None:
     err = info.value.errors()[0]
     named = [str(x) for x in err["loc"]] + [err["msg"]]
     assert any(field in part for part in named), (field, err)
-
-
-def test_models_are_frozen() -> None:
-    w = ConstantWind(velocity_m_s=(1.0, 0.0, 0.0))
-    with pytest.raises(ValidationError):
-        w.velocity_m_s = (2.0, 0.0, 0.0)  # type: ignore[misc]

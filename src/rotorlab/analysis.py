@@ -71,11 +71,11 @@ def closed_loop_poles(scenario: Scenario, eps: float = 1e-6) -> np.ndarray:
 
     def step(z: np.ndarray) -> np.ndarray:
         veh.x[:, 0] = z[:NX]
-        veh.integ[:] = z[NX:]
+        veh.integ[:, 0] = z[NX:]
         veh.control(ref, dt_ctrl)
         for _ in range(sc.ctrl_every):
             veh.plant_step(sc.dt_s)
-        return np.concatenate([veh.x[:, 0], veh.integ])
+        return np.concatenate([veh.x[:, 0], veh.integ[:, 0]])
 
     z0 = np.concatenate([x_trim, np.zeros(4)])
     keep = _kept_slots(sc.model, p[P_TAU] <= 0.0) + [NX + i for i in _used_integrators(sc)]

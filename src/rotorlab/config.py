@@ -283,10 +283,3 @@ def validate(model: type[M], data: Any, file: str, prefix: str = "") -> M:
         return model.model_validate(data)
     except ValidationError as exc:
         raise validation_to_input_error(exc, file, prefix, data) from None
-
-
-def finite(value: float, what: str) -> float:
-    """Return ``value`` if it is a finite number, else raise ValueError (for validators)."""
-    if not math.isfinite(value):
-        raise ValueError(f"a finite number for {what}")
-    return value

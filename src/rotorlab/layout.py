@@ -55,7 +55,9 @@ P_THRMIX = 70  # 16 entries: % throttle mixer, [mc_i] = M [Z, phi, theta, psi]
 P_CT = 86  # thrust coefficient N/(rad/s)^2
 P_GROUND = 87  # 1: a rough ground at z = 0 (the Quad-Sim kit's), 0: none
 P_DESAT = 88  # inverse mixer: 0 plain clipping, 1 attitude priority (collective first)
-NP = 89
+P_INV_MASS = 89  # 1 / mass [1/kg] (the kernel multiplies: a division costs ~10 multiplies)
+P_INV_TAU = 90  # 1 / tau_m [1/s], 0 for instantaneous motors
+NP = 91
 
 # --- disturbance columns (N or 1, T, ND) ------------------------------------------
 D_FORCE_W = 0  # force in world axes [N], 3 columns

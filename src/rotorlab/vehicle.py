@@ -33,6 +33,8 @@ from .layout import (
     P_DRAG,
     P_G,
     P_GROUND,
+    P_INV_MASS,
+    P_INV_TAU,
     P_J,
     P_JINV,
     P_JTP,
@@ -368,6 +370,9 @@ class Vehicle:
         p[P_CT] = self.thrust_coeff
         p[P_GROUND] = 1.0 if ground else 0.0
         p[P_DESAT] = 1.0 if desaturation == "attitude-priority" else 0.0
+        p[P_INV_MASS] = 1.0 / self.mass_kg
+        tau = self.motor_time_constant_s
+        p[P_INV_TAU] = 1.0 / tau if tau > 0.0 else 0.0
         return p
 
 

@@ -13,12 +13,12 @@ from .pid import attitude_altitude_loops
 
 
 @block_jit
-def update(C, REF, G, INTEG, P, dt, REQ, ATT):
+def update(C, REF, G, INTEG, INTEG_NEW, P, dt, REQ, ATT):
     """One controller update of a block (arguments as rotorlab.control.quadsim_pid.update);
     writes REQ (4, L) the wrench U1 [N], U2..U4 [N m]."""
     for j in range(C.shape[1]):
         o_alt, o_roll, o_pitch, o_yaw = attitude_altitude_loops(
-            C, REF[0, j], REF[1, j], REF[2, j], REF[3, j], G, INTEG, dt, j
+            C, REF[0, j], REF[1, j], REF[2, j], REF[3, j], G, INTEG, INTEG_NEW, dt, j
         )
         om_t = max(o_alt + G[G_HOVER, j], 0.0)
         thrust_row = P[P_MIX, j] + P[P_MIX + 1, j] + P[P_MIX + 2, j] + P[P_MIX + 3, j]

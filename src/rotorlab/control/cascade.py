@@ -5,8 +5,8 @@ vertically; velocity PI (+ acceleration feed-forward) -> acceleration command, i
 horizontal part limited; acceleration -> thrust and roll/pitch references (tilt
 limited) in yaw-aligned axes; attitude P -> body-rate command, limited; rate P ->
 torque J (k (rate* - rate)) + rate x J rate. References: x*, y*, psi*, z*, velocity
-and acceleration feed-forward (world). Output: a wrench. Lane j's velocity integrals are
-INTEG[4 j .. 4 j + 2].
+and acceleration feed-forward (world). Output: a wrench. The velocity integrals are
+INTEG[0:3] (advanced into INTEG_NEW).
 """
 
 from __future__ import annotations
@@ -42,11 +42,12 @@ def _limit_norm2(x, y, lim):
 
 
 @block_jit
-def update(C, REF, G, INTEG, P, dt, REQ, ATT):
+def update(C, REF, G, INTEG, INTEG_NEW, P, dt, REQ, ATT):
     """One controller update of a block (arguments as rotorlab.control.quadsim_pid.update);
     writes REQ (4, L) the wrench U1 [N], U2..U4 [N m]."""
     acc = np.empty(3)
     dw = np.empty(3)
+    i_new = np.empty(3)
     for j in range(C.shape[1]):
         m = P[P_MASS, j]
         g = P[P_G, j]
@@ -62,19 +63,21 @@ def update(C, REF, G, INTEG, P, dt, REQ, ATT):
         kp = (G[G_CAS_VEL, j], G[G_CAS_VEL, j], G[G_CAS_VEL + 2, j])
         ki = (G[G_CAS_VEL + 1, j], G[G_CAS_VEL + 1, j], G[G_CAS_VEL + 3, j])
         amax = G[G_CAS_AMAX, j]
-        i_x, i_y, i_z = INTEG[4 * j], INTEG[4 * j + 1], INTEG[4 * j + 2]
+        i_old = (INTEG[0, j], INTEG[1, j], INTEG[2, j])
         for k in range(3):
+            i_k = i_old[k]
             if ki[k] > 0.0:
-                INTEG[4 * j + k] = clip(INTEG[4 * j + k] + errs[k] * dt, amax / ki[k])
-            acc[k] = kp[k] * errs[k] + ki[k] * INTEG[4 * j + k] + REF[R_ACC + k, j]
+                i_k = clip(i_k + errs[k] * dt, amax / ki[k])
+            i_new[k] = i_k
+            acc[k] = kp[k] * errs[k] + ki[k] * i_k + REF[R_ACC + k, j]
         if acc[2] < -0.9 * g:  # never ask for less than 10 % of hover thrust
             acc[2] = -0.9 * g
-            INTEG[4 * j + 2] = i_z  # and do not integrate while held there
+            i_new[2] = i_old[2]  # and do not integrate while held there
         # the thrust direction tilts by atan(|a_xy| / (g + a_z)): limiting |a_xy| to
         # (g + a_z) tan(max_tilt) limits the total tilt, not each Euler angle on its own
         a_lim = min(amax, (g + acc[2]) * np.tan(G[G_TILT, j]))
         if acc[0] * acc[0] + acc[1] * acc[1] > a_lim * a_lim:
-            INTEG[4 * j], INTEG[4 * j + 1] = i_x, i_y  # conditional integration while limited
+            i_new[0], i_new[1] = i_old[0], i_old[1]  # conditional integration while limited
         acc[0], acc[1] = _limit_norm2(acc[0], acc[1], a_lim)
         # acceleration -> tilt references in yaw-aligned axes, thrust
         psi_ref = REF[2, j]
@@ -102,6 +105,8 @@ def update(C, REF, G, INTEG, P, dt, REQ, ATT):
         REQ[1, j] = jdx + (w[1] * jwz - w[2] * jwy)
         REQ[2, j] = jdy + (w[2] * jwx - w[0] * jwz)
         REQ[3, j] = jdz + (w[0] * jwy - w[1] * jwx)
+        for k in range(3):
+            INTEG_NEW[k, j] = i_new[k]
         ATT[0, j] = phi_d
         ATT[1, j] = theta_d
         ATT[2, j] = psi_ref

@@ -9,7 +9,7 @@ from ..dynamics.jit import block_jit
 
 
 @block_jit
-def update(C, REF, G, INTEG, P, dt, REQ, ATT):
+def update(C, REF, G, INTEG, INTEG_NEW, P, dt, REQ, ATT):
     """REQ = the first four reference channels; ATT = NaN (no inner loop)."""
     for j in range(C.shape[1]):
         for i in range(4):

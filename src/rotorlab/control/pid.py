@@ -60,30 +60,54 @@ def pid_loop(error, measured_rate, kp, ki, kd, lim, integral, dt):
 
 
 @inline
-def attitude_altitude_loops(C, ref_phi, ref_theta, ref_psi, ref_z, G, INTEG, dt, j):
+def roll_gains(G, j):
+    """(kp, ki, kd, integrator limit) of lane j's roll loop."""
+    return G[_ROLL + G_KP, j], G[_ROLL + G_KI, j], G[_ROLL + G_KD, j], G[_ROLL + G_ILIM, j]
+
+
+@inline
+def pitch_gains(G, j):
+    """(kp, ki, kd, integrator limit) of lane j's pitch loop."""
+    return G[_PITCH + G_KP, j], G[_PITCH + G_KI, j], G[_PITCH + G_KD, j], G[_PITCH + G_ILIM, j]
+
+
+@inline
+def yaw_gains(G, j):
+    """(kp, ki, kd, integrator limit) of lane j's yaw loop."""
+    return G[_YAW + G_KP, j], G[_YAW + G_KI, j], G[_YAW + G_KD, j], G[_YAW + G_ILIM, j]
+
+
+@inline
+def altitude_gains(G, j):
+    """(kp, ki, kd, integrator limit) of lane j's altitude loop."""
+    return G[_ALT + G_KP, j], G[_ALT + G_KI, j], G[_ALT + G_KD, j], G[_ALT + G_ILIM, j]
+
+
+@inline
+def attitude_altitude_loops(C, ref_phi, ref_theta, ref_psi, ref_z, G, INTEG, INTEG_NEW, dt, j):
     """(Z, roll, pitch, yaw) outputs of the four PID loops of lane j for the references
     phi*, theta*, psi* [rad], z* [m]; C the canonical measured state; G (NG, L) gains
-    (per loop kp, ki, kd, integrator limit); INTEG (4 L,) the loop integrals (lane j's
-    at 4 j .. 4 j + 3), advanced in place."""
+    (per loop kp, ki, kd, integrator limit); INTEG (4, L) the loop integrals, and
+    INTEG_NEW (4, L) where their advanced values go."""
     zdot = world_velocity(C, j)[2]
     o_roll, i_roll = pid_loop(
         ref_phi - C[3, j], C[9, j], G[_ROLL + G_KP, j], G[_ROLL + G_KI, j], G[_ROLL + G_KD, j],
-        G[_ROLL + G_ILIM, j], INTEG[4 * j + 0], dt,
+        G[_ROLL + G_ILIM, j], INTEG[0, j], dt,
     )  # fmt: skip
     o_pitch, i_pitch = pid_loop(
         ref_theta - C[4, j], C[10, j], G[_PITCH + G_KP, j], G[_PITCH + G_KI, j], G[_PITCH + G_KD, j],
-        G[_PITCH + G_ILIM, j], INTEG[4 * j + 1], dt,
+        G[_PITCH + G_ILIM, j], INTEG[1, j], dt,
     )  # fmt: skip
     o_yaw, i_yaw = pid_loop(
         wrap_angle(ref_psi - C[5, j]), C[11, j], G[_YAW + G_KP, j], G[_YAW + G_KI, j], G[_YAW + G_KD, j],
-        G[_YAW + G_ILIM, j], INTEG[4 * j + 2], dt,
+        G[_YAW + G_ILIM, j], INTEG[2, j], dt,
     )  # fmt: skip
     o_alt, i_alt = pid_loop(
         ref_z - C[2, j], zdot, G[_ALT + G_KP, j], G[_ALT + G_KI, j], G[_ALT + G_KD, j],
-        G[_ALT + G_ILIM, j], INTEG[4 * j + 3], dt,
+        G[_ALT + G_ILIM, j], INTEG[3, j], dt,
     )  # fmt: skip
-    INTEG[4 * j + 0] = i_roll
-    INTEG[4 * j + 1] = i_pitch
-    INTEG[4 * j + 2] = i_yaw
-    INTEG[4 * j + 3] = i_alt
+    INTEG_NEW[0, j] = i_roll
+    INTEG_NEW[1, j] = i_pitch
+    INTEG_NEW[2, j] = i_yaw
+    INTEG_NEW[3, j] = i_alt
     return o_alt, o_roll, o_pitch, o_yaw

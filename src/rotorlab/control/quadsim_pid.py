@@ -10,34 +10,52 @@ from __future__ import annotations
 from ..dynamics.common import inline
 from ..dynamics.jit import block_jit
 from ..layout import G_HOVER, P_THRMIX
-from .pid import attitude_altitude_loops
+from .pid import altitude_gains, pid_loop, pitch_gains, roll_gains, world_velocity, wrap_angle, yaw_gains
 
 
 @inline
-def throttle_mix(C, ref_phi, ref_theta, ref_psi, ref_z, G, INTEG, P, dt, REQ, ATT, j):
-    """The four loops of lane j tracking phi*, theta*, psi* [rad], z* [m], mixed into
-    % throttle in REQ[:, j]; the references go to ATT[:, j]."""
-    o_alt, o_roll, o_pitch, o_yaw = attitude_altitude_loops(
-        C, ref_phi, ref_theta, ref_psi, ref_z, G, INTEG, dt, j
-    )
+def throttle_mix(o_alt, o_roll, o_pitch, o_yaw, G, P, REQ, j):
+    """The loop outputs of lane j plus the hover offset, mixed into % throttle REQ[:, j]."""
     z = o_alt + G[G_HOVER, j]
     M = P_THRMIX  # rows written out: a loop over the motors here stops vectorisation
     REQ[0, j] = P[M, j] * z + P[M + 1, j] * o_roll + P[M + 2, j] * o_pitch + P[M + 3, j] * o_yaw
     REQ[1, j] = P[M + 4, j] * z + P[M + 5, j] * o_roll + P[M + 6, j] * o_pitch + P[M + 7, j] * o_yaw
     REQ[2, j] = P[M + 8, j] * z + P[M + 9, j] * o_roll + P[M + 10, j] * o_pitch + P[M + 11, j] * o_yaw
     REQ[3, j] = P[M + 12, j] * z + P[M + 13, j] * o_roll + P[M + 14, j] * o_pitch + P[M + 15, j] * o_yaw
-    ATT[0, j] = ref_phi
-    ATT[1, j] = ref_theta
-    ATT[2, j] = ref_psi
-    ATT[3, j] = ref_z
 
 
 @block_jit
-def update(C, REF, G, INTEG, P, dt, REQ, ATT):
-    """One controller update of a block: C (NC, L) measured canonical state, REF (NR, L)
-    references, G (NG, L) gains, INTEG (4 L,) loop integrators, lane j's at 4 j .. 4 j + 3
-    (advanced in place),
-    P (NP, L) vehicles, dt the controller period [s]; writes REQ (4, L) % throttle and
-    ATT (4, L) the references the loops tracked."""
+def track(C, ATT, G, INTEG, INTEG_NEW, P, dt, REQ):
+    """The four loops tracking ATT (4, L) (phi*, theta*, psi* [rad], z* [m]) into % throttle
+    REQ (4, L); other arguments as :func:`update`."""
     for j in range(C.shape[1]):
-        throttle_mix(C, REF[0, j], REF[1, j], REF[2, j], REF[3, j], G, INTEG, P, dt, REQ, ATT, j)
+        # the four loops are called here, in the lane loop itself: behind one more inlined
+        # function the loop no longer vectorises
+        zdot = world_velocity(C, j)[2]
+        kp, ki, kd, lim = roll_gains(G, j)
+        o_roll, i_roll = pid_loop(ATT[0, j] - C[3, j], C[9, j], kp, ki, kd, lim, INTEG[0, j], dt)
+        kp, ki, kd, lim = pitch_gains(G, j)
+        o_pitch, i_pitch = pid_loop(ATT[1, j] - C[4, j], C[10, j], kp, ki, kd, lim, INTEG[1, j], dt)
+        kp, ki, kd, lim = yaw_gains(G, j)
+        e_yaw = wrap_angle(ATT[2, j] - C[5, j])
+        o_yaw, i_yaw = pid_loop(e_yaw, C[11, j], kp, ki, kd, lim, INTEG[2, j], dt)
+        kp, ki, kd, lim = altitude_gains(G, j)
+        o_alt, i_alt = pid_loop(ATT[3, j] - C[2, j], zdot, kp, ki, kd, lim, INTEG[3, j], dt)
+        INTEG_NEW[0, j] = i_roll
+        INTEG_NEW[1, j] = i_pitch
+        INTEG_NEW[2, j] = i_yaw
+        INTEG_NEW[3, j] = i_alt
+        throttle_mix(o_alt, o_roll, o_pitch, o_yaw, G, P, REQ, j)
+
+
+@block_jit
+def update(C, REF, G, INTEG, INTEG_NEW, P, dt, REQ, ATT):
+    """One controller update of a block: C (NC, L) measured canonical state, REF (NR, L)
+    references, G (NG, L) gains, INTEG (4, L) loop integrators, INTEG_NEW (4, L) their
+    advanced values (a separate array: see rotorlab.dynamics.jit), P (NP, L) vehicles,
+    dt the controller period [s]; writes REQ (4, L) % throttle and ATT (4, L) the
+    references the loops tracked."""
+    for j in range(C.shape[1]):
+        for i in range(4):
+            ATT[i, j] = REF[i, j]
+    track(C, ATT, G, INTEG, INTEG_NEW, P, dt, REQ)

@@ -12,11 +12,11 @@ from ..dynamics.jit import block_jit
 from ..dynamics.trig import sincos
 from ..layout import G_POS_KD, G_POS_KP, G_TILT
 from .pid import clip, world_velocity
-from .quadsim_pid import throttle_mix
+from .quadsim_pid import track
 
 
 @block_jit
-def update(C, REF, G, INTEG, P, dt, REQ, ATT):
+def update(C, REF, G, INTEG, INTEG_NEW, P, dt, REQ, ATT):
     """One controller update of a block (arguments as rotorlab.control.quadsim_pid.update)."""
     for j in range(C.shape[1]):
         sp, cp = sincos(C[5, j])
@@ -27,6 +27,8 @@ def update(C, REF, G, INTEG, P, dt, REQ, ATT):
         vbx = cp * vx + sp * vy
         vby = -sp * vx + cp * vy
         kp, kd, tilt = G[G_POS_KP, j], G[G_POS_KD, j], G[G_TILT, j]
-        phi_ref = clip(-(kp * eby - kd * vby), tilt)
-        theta_ref = clip(kp * ebx - kd * vbx, tilt)
-        throttle_mix(C, phi_ref, theta_ref, REF[2, j], REF[3, j], G, INTEG, P, dt, REQ, ATT, j)
+        ATT[0, j] = clip(-(kp * eby - kd * vby), tilt)
+        ATT[1, j] = clip(kp * ebx - kd * vbx, tilt)
+        ATT[2, j] = REF[2, j]
+        ATT[3, j] = REF[3, j]
+    track(C, ATT, G, INTEG, INTEG_NEW, P, dt, REQ)

@@ -7,7 +7,7 @@ States: x y z [m], phi theta psi [rad], u v w [m/s, body], p q r [rad/s, body], 
 
 from __future__ import annotations
 
-from ..layout import D_FORCE_B, D_FORCE_W, D_WIND_W, P_DRAG, P_G, P_MASS, S_POS, S_RATE, S_VEL
+from ..layout import D_FORCE_B, D_FORCE_W, D_WIND_W, P_DRAG, P_G, P_INV_MASS, P_MASS, S_POS, S_RATE, S_VEL
 from .common import (
     body_torque,
     euler_kinematics,
@@ -32,6 +32,7 @@ def derivative(X, U, P, D, OUT):
         sf, cf, st, ct, sp, cp = euler_trig(X, j)
         r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_entries(sf, cf, st, ct, sp, cp)
         m = P[P_MASS, j]
+        inv_m = P[P_INV_MASS, j]
         g = P[P_G, j]
         U1, U2, U3, U4, obar = rotor_wrench(X, P, j)
         # world velocity, world force (gravity, drag on the air-relative velocity, disturbance)
@@ -49,9 +50,9 @@ def derivative(X, U, P, D, OUT):
         OUT[S_POS + 1, j] = yd
         OUT[S_POS + 2, j] = zd
         euler_kinematics(sf, cf, st, ct, wx, wy, wz, j, OUT)
-        OUT[S_VEL, j] = fbx / m - (wy * w - wz * v)
-        OUT[S_VEL + 1, j] = fby / m - (wz * u - wx * w)
-        OUT[S_VEL + 2, j] = fbz / m - (wx * v - wy * u)
+        OUT[S_VEL, j] = fbx * inv_m - (wy * w - wz * v)
+        OUT[S_VEL + 1, j] = fby * inv_m - (wz * u - wx * w)
+        OUT[S_VEL + 2, j] = fbz * inv_m - (wx * v - wy * u)
     for j in range(X.shape[1]):  # a second lane loop: see rotorlab.dynamics.jit
         wx, wy, wz = X[S_RATE, j], X[S_RATE + 1, j], X[S_RATE + 2, j]
         U1, U2, U3, U4, obar = rotor_wrench(X, P, j)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ..layout import D_TORQUE_B, P_ARM, P_DRAG, P_J, P_JINV, P_JTP, P_MIX, P_SPIN, P_TAU, S_ATT, S_ROTOR
+from ..layout import D_TORQUE_B, P_ARM, P_DRAG, P_INV_TAU, P_J, P_JINV, P_JTP, P_MIX, P_SPIN, S_ATT, S_ROTOR
 from .trig import sincos
 
 inline = njit(cache=True, inline="always")
@@ -40,8 +40,8 @@ def rotation_entries(sf, cf, st, ct, sp, cp):
 @inline
 def quaternion_entries(q0, q1, q2, q3):
     """The nine entries of R (row-major) of a scalar-first quaternion, normalised."""
-    n = np.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
-    w, x, y, z = q0 / n, q1 / n, q2 / n, q3 / n
+    inv_n = 1.0 / np.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    w, x, y, z = q0 * inv_n, q1 * inv_n, q2 * inv_n, q3 * inv_n
     return (
         1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y),
         2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x),
@@ -74,13 +74,10 @@ def rotor_wrench(X, P, j):
 
 @inline
 def motor_lag(X, U, P, j, OUT):
-    """Omega_i_dot = (Omega_cmd_i - Omega_i) / tau_m into OUT (zero when tau_m = 0)."""
-    tau = P[P_TAU, j]
-    lag = tau > 0.0
-    tau_safe = tau if lag else 1.0
+    """Omega_i_dot = (Omega_cmd_i - Omega_i) / tau_m into OUT (zero when tau_m = 0: P_INV_TAU = 0)."""
+    inv_tau = P[P_INV_TAU, j]  # zero for instantaneous motors
     for i in range(4):
-        rate = (U[i, j] - X[S_ROTOR + i, j]) / tau_safe
-        OUT[S_ROTOR + i, j] = rate if lag else 0.0 * rate
+        OUT[S_ROTOR + i, j] = (U[i, j] - X[S_ROTOR + i, j]) * inv_tau
 
 
 @inline
@@ -123,8 +120,9 @@ def rate_dot(wx, wy, wz, tx, ty, tz, P, j):
 @inline
 def euler_kinematics(sf, cf, st, ct, wx, wy, wz, j, OUT):
     """Theta_dot = T(Theta) omega_b (lecture eq 7) into the attitude slots of OUT."""
-    tt = st / ct
+    inv_ct = 1.0 / ct
+    tt = st * inv_ct
     OUT[S_ATT, j] = wx + sf * tt * wy + cf * tt * wz
     OUT[S_ATT + 1, j] = cf * wy - sf * wz
-    OUT[S_ATT + 2, j] = (sf * wy + cf * wz) / ct
+    OUT[S_ATT + 2, j] = (sf * wy + cf * wz) * inv_ct
     OUT[S_ATT + 3, j] = 0.0 * wx

@@ -8,7 +8,7 @@ plus the drag of lecture eq 52 (corrected) and disturbances taken in world axes
 
 from __future__ import annotations
 
-from ..layout import D_FORCE_B, D_FORCE_W, D_WIND_W, P_DRAG, P_G, P_MASS, S_ATT, S_POS, S_VEL
+from ..layout import D_FORCE_B, D_FORCE_W, D_WIND_W, P_DRAG, P_G, P_INV_MASS, S_ATT, S_POS, S_VEL
 from .common import motor_lag, rotor_wrench
 from .coordinates import canonical_lanes, project_lanes, status_lanes
 from .jit import block_jit
@@ -19,7 +19,7 @@ from .simplified import euler_acceleration
 def derivative(X, U, P, D, OUT):
     """dX/dt of a block (arguments as rotorlab.dynamics.body.derivative)."""
     for j in range(X.shape[1]):
-        m = P[P_MASS, j]
+        inv_m = P[P_INV_MASS, j]
         g = P[P_G, j]
         U1, U2, U3, U4, _ = rotor_wrench(X, P, j)
         xd, yd, zd = X[S_VEL, j], X[S_VEL + 1, j], X[S_VEL + 2, j]
@@ -29,9 +29,9 @@ def derivative(X, U, P, D, OUT):
         dgx = -P[P_DRAG, j] * (xd - D[D_WIND_W, j])
         dgy = -P[P_DRAG + 1, j] * (yd - D[D_WIND_W + 1, j])
         dgz = -P[P_DRAG + 2, j] * (zd - D[D_WIND_W + 2, j])
-        OUT[S_VEL, j] = g * X[S_ATT + 1, j] + (dgx + D[D_FORCE_W, j] + D[D_FORCE_B, j]) / m
-        OUT[S_VEL + 1, j] = -g * X[S_ATT, j] + (dgy + D[D_FORCE_W + 1, j] + D[D_FORCE_B + 1, j]) / m
-        OUT[S_VEL + 2, j] = -g + (U1 + dgz + D[D_FORCE_W + 2, j] + D[D_FORCE_B + 2, j]) / m
+        OUT[S_VEL, j] = g * X[S_ATT + 1, j] + (dgx + D[D_FORCE_W, j] + D[D_FORCE_B, j]) * inv_m
+        OUT[S_VEL + 1, j] = -g * X[S_ATT, j] + (dgy + D[D_FORCE_W + 1, j] + D[D_FORCE_B + 1, j]) * inv_m
+        OUT[S_VEL + 2, j] = -g + (U1 + dgz + D[D_FORCE_W + 2, j] + D[D_FORCE_B + 2, j]) * inv_m
     for j in range(X.shape[1]):  # a second lane loop: see rotorlab.dynamics.jit
         U1, U2, U3, U4, _ = rotor_wrench(X, P, j)
         euler_acceleration(X, U2, U3, U4, P, D, j, OUT)

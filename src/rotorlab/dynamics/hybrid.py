@@ -6,7 +6,7 @@ p q r [rad/s, body], rotors. Same physics as the body-frame model in other coord
 
 from __future__ import annotations
 
-from ..layout import D_FORCE_B, D_FORCE_W, D_WIND_W, P_DRAG, P_G, P_MASS, S_POS, S_RATE, S_VEL
+from ..layout import D_FORCE_B, D_FORCE_W, D_WIND_W, P_DRAG, P_G, P_INV_MASS, S_POS, S_RATE, S_VEL
 from .common import (
     body_torque,
     euler_kinematics,
@@ -26,7 +26,7 @@ def translation_world(X, r00, r01, r02, r10, r11, r12, r20, r21, r22, U1, P, D, 
     """World-frame translation of lane j into OUT (positions and accelerations):
     X_w_dd = (R [0, 0, U1] - M g e_z - diag(k1, k2, k3) (X_w_dot - wind_w) + F_w + R F_b) / M.
     """
-    m = P[P_MASS, j]
+    inv_m = P[P_INV_MASS, j]
     xd, yd, zd = X[S_VEL, j], X[S_VEL + 1, j], X[S_VEL + 2, j]
     fbx, fby, fbz = D[D_FORCE_B, j], D[D_FORCE_B + 1, j], D[D_FORCE_B + 2, j] + U1
     OUT[S_POS, j] = xd
@@ -35,9 +35,9 @@ def translation_world(X, r00, r01, r02, r10, r11, r12, r20, r21, r22, U1, P, D, 
     dgx = -P[P_DRAG, j] * (xd - D[D_WIND_W, j])
     dgy = -P[P_DRAG + 1, j] * (yd - D[D_WIND_W + 1, j])
     dgz = -P[P_DRAG + 2, j] * (zd - D[D_WIND_W + 2, j])
-    OUT[S_VEL, j] = (r00 * fbx + r01 * fby + r02 * fbz + dgx + D[D_FORCE_W, j]) / m
-    OUT[S_VEL + 1, j] = (r10 * fbx + r11 * fby + r12 * fbz + dgy + D[D_FORCE_W + 1, j]) / m
-    OUT[S_VEL + 2, j] = (r20 * fbx + r21 * fby + r22 * fbz + dgz + D[D_FORCE_W + 2, j]) / m - P[P_G, j]
+    OUT[S_VEL, j] = (r00 * fbx + r01 * fby + r02 * fbz + dgx + D[D_FORCE_W, j]) * inv_m
+    OUT[S_VEL + 1, j] = (r10 * fbx + r11 * fby + r12 * fbz + dgy + D[D_FORCE_W + 1, j]) * inv_m
+    OUT[S_VEL + 2, j] = (r20 * fbx + r21 * fby + r22 * fbz + dgz + D[D_FORCE_W + 2, j]) * inv_m - P[P_G, j]
 
 
 @block_jit

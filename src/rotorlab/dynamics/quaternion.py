@@ -6,7 +6,19 @@ lock; the kernel renormalises q after every step.
 
 from __future__ import annotations
 
-from ..layout import D_FORCE_B, D_FORCE_W, D_WIND_W, P_DRAG, P_G, P_MASS, S_ATT, S_POS, S_RATE, S_VEL
+from ..layout import (
+    D_FORCE_B,
+    D_FORCE_W,
+    D_WIND_W,
+    P_DRAG,
+    P_G,
+    P_INV_MASS,
+    P_MASS,
+    S_ATT,
+    S_POS,
+    S_RATE,
+    S_VEL,
+)
 from .common import body_torque, motor_lag, quaternion_entries, rate_dot, rotor_wrench
 from .coordinates import canonical_lanes, project_lanes, status_lanes
 from .jit import block_jit
@@ -21,6 +33,7 @@ def derivative(X, U, P, D, OUT):
         wx, wy, wz = X[S_RATE, j], X[S_RATE + 1, j], X[S_RATE + 2, j]
         r00, r01, r02, r10, r11, r12, r20, r21, r22 = quaternion_entries(q0, q1, q2, q3)
         m = P[P_MASS, j]
+        inv_m = P[P_INV_MASS, j]
         U1, U2, U3, U4, obar = rotor_wrench(X, P, j)
         xd = r00 * u + r01 * v + r02 * w
         yd = r10 * u + r11 * v + r12 * w
@@ -38,9 +51,9 @@ def derivative(X, U, P, D, OUT):
         OUT[S_ATT + 1, j] = 0.5 * (q0 * wx + q2 * wz - q3 * wy)
         OUT[S_ATT + 2, j] = 0.5 * (q0 * wy + q3 * wx - q1 * wz)
         OUT[S_ATT + 3, j] = 0.5 * (q0 * wz + q1 * wy - q2 * wx)
-        OUT[S_VEL, j] = fbx / m - (wy * w - wz * v)
-        OUT[S_VEL + 1, j] = fby / m - (wz * u - wx * w)
-        OUT[S_VEL + 2, j] = fbz / m - (wx * v - wy * u)
+        OUT[S_VEL, j] = fbx * inv_m - (wy * w - wz * v)
+        OUT[S_VEL + 1, j] = fby * inv_m - (wz * u - wx * w)
+        OUT[S_VEL + 2, j] = fbz * inv_m - (wx * v - wy * u)
     for j in range(X.shape[1]):  # a second lane loop: see rotorlab.dynamics.jit
         wx, wy, wz = X[S_RATE, j], X[S_RATE + 1, j], X[S_RATE + 2, j]
         U1, U2, U3, U4, obar = rotor_wrench(X, P, j)

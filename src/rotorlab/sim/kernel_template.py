@@ -70,13 +70,16 @@ plant_step = _rk4_step if RK4 else _euler_step
 
 
 @njit(cache=True)
-def control_step(X, C, REF, G, INTEG, P, dt_ctrl, REQ, ATT, OMEGA, THR, SAT):
+def control_step(X, C, REF, G, INTEG, INTEG_NEW, P, dt_ctrl, REQ, ATT, OMEGA, THR, SAT):
     """One controller update of a block, the one shared by the kernel, the adaptive
     integrator and the closed-loop analysis: measure (C = canonical state of X), run the
     controller on the references REF, actuate (OMEGA rotor speed commands [rad/s], THR
-    throttle [%], SAT flags) and set instantaneous motors (tau_m = 0) to their command."""
+    throttle [%], SAT flags) and set instantaneous motors (tau_m = 0) to their command.
+    INTEG (4, L) holds the loop integrators; INTEG_NEW (4, L) is a work array."""
     to_canonical(X, C)
-    control_update(C, REF, G, INTEG, P, dt_ctrl, REQ, ATT)
+    steps.copy(INTEG, INTEG_NEW)  # the loop integrators a controller leaves alone stay
+    control_update(C, REF, G, INTEG, INTEG_NEW, P, dt_ctrl, REQ, ATT)
+    steps.copy(INTEG_NEW, INTEG)
     actuate(REQ, P, OMEGA, THR, SAT)
     for j in range(X.shape[1]):
         if P[P_TAU, j] <= 0.0:
@@ -135,7 +138,8 @@ def fly_block(b, x0, params, gains, refs, dist, dt, n_steps, ctrl_every, record_
     C = np.empty((NC, L))
     REF = np.empty((NR, L))
     D = np.zeros((ND, L))
-    INTEG = np.zeros(4 * L)
+    INTEG = np.zeros((4, L))
+    INTEG_NEW = np.zeros((4, L))
     OMEGA = np.zeros((4, L))
     THR = np.full((4, L), np.nan)
     REQ = np.zeros((4, L))
@@ -163,7 +167,7 @@ def fly_block(b, x0, params, gains, refs, dist, dt, n_steps, ctrl_every, record_
                 ri = lo + j if refs.shape[0] > 1 else 0
                 for n in range(NR):
                     REF[n, j] = refs[ri, k, n]
-            control_step(X, C, REF, G, INTEG, P, dt_ctrl, REQ, ATT, OMEGA, THR, SAT)
+            control_step(X, C, REF, G, INTEG, INTEG_NEW, P, dt_ctrl, REQ, ATT, OMEGA, THR, SAT)
         if step % record_every == 0:
             record_row(out, lo, L, step // record_every, X, C, P, OMEGA, THR, REQ, ATT, SAT, alive)
         if step == n_steps:
@@ -187,7 +191,7 @@ def fly_block(b, x0, params, gains, refs, dist, dt, n_steps, ctrl_every, record_
                 for n in range(NX):
                     X[n, j] = x0[lo + j, n]
                 for n in range(4):
-                    INTEG[4 * j + n] = 0.0
+                    INTEG[n, j] = 0.0
         if n_alive == 0:
             break
 

@@ -15,7 +15,7 @@ from ..layout import NC, ND, NG, NP, NR, NX
 class OneVehicle:
     """The work arrays of one vehicle (columns of one lane) and its kernel module.
 
-    x (NX, 1) the state in the model's coordinates; integ (4,) loop integrators;
+    x (NX, 1) the state in the model's coordinates; integ (4, 1) loop integrators;
     omega (4, 1) rotor speed commands [rad/s]; the other arrays as in the kernel.
     """
 
@@ -29,7 +29,8 @@ class OneVehicle:
         self.g = np.ascontiguousarray(np.asarray(gains, dtype=float).reshape(NG, 1))
         self.c = np.zeros((NC, 1))
         self.ref = np.zeros((NR, 1))
-        self.integ = np.zeros(4)
+        self.integ = np.zeros((4, 1))
+        self._integ_new = np.zeros((4, 1))
         self.request = np.zeros((4, 1))
         self.att_ref = np.full((4, 1), np.nan)
         self.omega = np.zeros((4, 1))
@@ -43,8 +44,8 @@ class OneVehicle:
         """One controller update on the references ref (NR,) [controller period dt_ctrl s]."""
         self.ref[:, 0] = ref
         self.kernel.control_step(
-            self.x, self.c, self.ref, self.g, self.integ, self.p, float(dt_ctrl), self.request,
-            self.att_ref, self.omega, self.throttle, self.sat,
+            self.x, self.c, self.ref, self.g, self.integ, self._integ_new, self.p, float(dt_ctrl),
+            self.request, self.att_ref, self.omega, self.throttle, self.sat,
         )  # fmt: skip
 
     def set_disturbance(self, d: np.ndarray) -> None:

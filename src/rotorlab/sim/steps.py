@@ -30,6 +30,14 @@ def rk4_update(X, K1, K2, K3, K4, h):
 
 
 @block_jit
+def copy(A, B):
+    """B[:] = A (both (rows, L))."""
+    for n in range(A.shape[0]):
+        for j in range(A.shape[1]):
+            B[n, j] = A[n, j]
+
+
+@block_jit
 def euler_update(X, K1, h):
     """X += h K1, in place."""
     for n in range(X.shape[0]):
