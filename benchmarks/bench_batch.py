@@ -253,23 +253,23 @@ def rotorlab_simulator(duration_s: float, every: int) -> tuple[Simulator, dict[s
     t0 = time.perf_counter()
     warm = run_prepared(scenario, [prepared])  # loads (or compiles) the cached kernel
     warm_s = time.perf_counter() - t0
-    out_bytes = sum(a.nbytes for a in warm.values() if a.ndim == 3)
+    out_bytes = sum(a.nbytes for a in warm if a.ndim == 3)
     info = {
         "scenario": scenario,
         "warm_s": warm_s,
         "prepare_s": (prepare_first_s, prepare_s),
         "out_bytes_per_vehicle": out_bytes,
         "in_bytes_per_vehicle": prepared.x0.nbytes + prepared.params.nbytes,
-        "rows": warm["state"].shape[1],
+        "rows": warm.state.shape[1],
     }
 
     def build(n: int) -> Flight:
         rows = [prepared] * n
 
         def summary(out: dict[str, Any]) -> tuple[float, float, int]:
-            last = int(out["n_rec"][0]) - 1
-            z, phi = float(out["state"][0, last, 2]), float(out["state"][0, last, 3])
-            return z, math.degrees(phi), int((out["status"] == 0).sum())
+            last = int(out.n_rec[0]) - 1
+            z, phi = float(out.state[0, last, 2]), float(out.state[0, last, 3])
+            return z, math.degrees(phi), int((out.status == 0).sum())
 
         return Flight(run=lambda _steps: run_prepared(scenario, rows), summary=summary)
 

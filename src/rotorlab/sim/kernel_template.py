@@ -43,6 +43,7 @@ project = _model.project
 state_status = _model.status
 control_update = importlib.import_module(CONTROL_MODULE).update
 actuate = getattr(_actuation, ACTUATION)
+stage, rk4_update, euler_update, copy = steps.stage, steps.rk4_update, steps.euler_update, steps.copy
 RK4 = INTEGRATOR == "rk4"
 
 
@@ -50,20 +51,20 @@ RK4 = INTEGRATOR == "rk4"
 def _rk4_step(X, XT, K1, K2, K3, K4, OMEGA, P, D, h):
     """One RK4 step of the block X (NX, L) by h [s], inputs held; XT, K1..K4 work arrays."""
     derivative(X, OMEGA, P, D, K1)
-    steps.stage(X, K1, h * 0.5, XT)
+    stage(X, K1, h * 0.5, XT)
     derivative(XT, OMEGA, P, D, K2)
-    steps.stage(X, K2, h * 0.5, XT)
+    stage(X, K2, h * 0.5, XT)
     derivative(XT, OMEGA, P, D, K3)
-    steps.stage(X, K3, h * 1.0, XT)
+    stage(X, K3, h * 1.0, XT)
     derivative(XT, OMEGA, P, D, K4)
-    steps.rk4_update(X, K1, K2, K3, K4, h)
+    rk4_update(X, K1, K2, K3, K4, h)
 
 
 @njit(cache=True)
 def _euler_step(X, XT, K1, K2, K3, K4, OMEGA, P, D, h):
     """One explicit Euler step (arguments as the RK4 step)."""
     derivative(X, OMEGA, P, D, K1)
-    steps.euler_update(X, K1, h)
+    euler_update(X, K1, h)
 
 
 plant_step = _rk4_step if RK4 else _euler_step
@@ -77,9 +78,9 @@ def control_step(X, C, REF, G, INTEG, INTEG_NEW, P, dt_ctrl, REQ, ATT, OMEGA, TH
     throttle [%], SAT flags) and set instantaneous motors (tau_m = 0) to their command.
     INTEG (4, L) holds the loop integrators; INTEG_NEW (4, L) is a work array."""
     to_canonical(X, C)
-    steps.copy(INTEG, INTEG_NEW)  # the loop integrators a controller leaves alone stay
+    copy(INTEG, INTEG_NEW)  # the loop integrators a controller leaves alone stay
     control_update(C, REF, G, INTEG, INTEG_NEW, P, dt_ctrl, REQ, ATT)
-    steps.copy(INTEG_NEW, INTEG)
+    copy(INTEG_NEW, INTEG)
     actuate(REQ, P, OMEGA, THR, SAT)
     for j in range(X.shape[1]):
         if P[P_TAU, j] <= 0.0:
@@ -208,4 +209,12 @@ def run(x0, params, gains, refs, dist, dt, n_steps, ctrl_every, record_every, ou
     """
     n_blocks = (x0.shape[0] + LANES - 1) // LANES
     for b in prange(n_blocks):
+        fly_block(b, x0, params, gains, refs, dist, dt, n_steps, ctrl_every, record_every, out)
+
+
+@njit(cache=True)
+def run_serial(x0, params, gains, refs, dist, dt, n_steps, ctrl_every, record_every, out):
+    """:func:`run` on the calling thread: for a batch of one block (waking the thread pool
+    for a single block costs more than it gives)."""
+    for b in range((x0.shape[0] + LANES - 1) // LANES):
         fly_block(b, x0, params, gains, refs, dist, dt, n_steps, ctrl_every, record_every, out)
