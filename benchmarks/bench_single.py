@@ -9,8 +9,9 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from rotorlab.scenario import load_scenario
-from rotorlab.simulate import prepare, run_prepared, simulate
+from rotorlab.scenario.build import load_scenario
+from rotorlab.sim.pack import prepare
+from rotorlab.sim.simulate import run_prepared, simulate
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "quadsim_demo.toml"
 

@@ -43,16 +43,17 @@ def invoke(*args: object):
     """``rotorlab ARGS`` in this process: a click Result with the command's real exit code
     (``typer.Exit`` codes and usage errors) and its stdout and stderr kept apart.
 
-    rotorlab.cli prints through two module-level rich consoles; for the call they are
-    swapped for plain ones (no colour, 80 columns, as for a pipe), so that what the tests
-    read does not depend on the terminal pytest runs in. An exception other than SystemExit
-    propagates (with its traceback) instead of passing for exit code 1.
+    The commands print through two module-level rich consoles (rotorlab.commands.common);
+    for the call they are swapped for plain ones (no colour, 80 columns, as for a pipe), so
+    that what the tests read does not depend on the terminal pytest runs in. An exception
+    other than SystemExit propagates (with its traceback) instead of passing for exit code 1.
     """
     from rotorlab import cli
+    from rotorlab.commands import common
 
     plain = {"color_system": None, "width": 80, "force_terminal": False}
     with (
-        mock.patch.object(cli, "console", Console(**plain)),
-        mock.patch.object(cli, "err_console", Console(stderr=True, **plain)),
+        mock.patch.object(common, "console", Console(**plain)),
+        mock.patch.object(common, "err_console", Console(stderr=True, **plain)),
     ):
         return CliRunner().invoke(cli.app, [str(a) for a in args], catch_exceptions=False)

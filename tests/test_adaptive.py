@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from rotorlab.scenario import parse_scenario
-from rotorlab.simulate import simulate
+from rotorlab.scenario.build import parse_scenario
+from rotorlab.sim.simulate import simulate
 
 DEMO = {
     "vehicle": "quadsim-plus", "dt_s": 0.001, "duration_s": 3.0,

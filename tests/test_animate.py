@@ -14,7 +14,9 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from rotorlab.animate import (
+from rotorlab.cli import app
+from rotorlab.errors import InputError
+from rotorlab.output.animate import (
     MAX_FRAMES,
     flight_data,
     frame_rows,
@@ -22,11 +24,9 @@ from rotorlab.animate import (
     render_html,
     write_flight_html,
 )
-from rotorlab.cli import app
-from rotorlab.errors import InputError
-from rotorlab.io import read_result_csv, read_vehicle_json, write_result_csv, write_vehicle_json
-from rotorlab.result import Result
-from rotorlab.vehicle import load_vehicle
+from rotorlab.output.io import read_result_csv, read_vehicle_json, write_result_csv, write_vehicle_json
+from rotorlab.output.result import Result
+from rotorlab.vehicle.build import load_vehicle
 
 
 def synthetic_result(n: int = 10001, dt: float = 1e-3, phase: float = 0.0) -> Result:

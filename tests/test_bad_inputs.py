@@ -1,7 +1,7 @@
 """Every user mistake is one line naming file, key, value and expectation; exit code 2.
 
 Each case writes a scenario (and where needed a vehicle file) into a temporary folder
-and loads it with :func:`rotorlab.scenario.load_scenario`, which must raise
+and loads it with :func:`rotorlab.scenario.build.load_scenario`, which must raise
 :class:`rotorlab.errors.InputError` with a one-line message. A subset also goes through
 the command line (``rotorlab run``), in-process through typer's CliRunner: exit code 2,
 exactly one line on stderr, nothing written. Two smoke tests do the same in a real
@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 
 from rotorlab.errors import InputError
-from rotorlab.scenario import load_scenario
+from rotorlab.scenario.build import load_scenario
 from subprocess_env import invoke, run_rotorlab
 
 # ------------------------------------------------------------------ building blocks
@@ -687,7 +687,7 @@ def test_signal_error_key_without_tag_when_data_is_given() -> None:
     from pydantic import ValidationError
 
     from rotorlab.config import validation_to_input_error
-    from rotorlab.signals import parse_signal
+    from rotorlab.scenario.signals import parse_signal
 
     raw = {"kind": "sum", "terms": [1.0, {"kind": "sine", "amplitude": 1.0, "frequency_hz": -2.5}]}
     with pytest.raises(ValidationError) as info:

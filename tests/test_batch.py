@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rotorlab.scenario import parse_scenario
-from rotorlab.simulate import prepare, result_from_outputs, run_prepared, simulate
+from rotorlab.scenario.build import parse_scenario
+from rotorlab.sim.pack import prepare, result_from_outputs
+from rotorlab.sim.simulate import run_prepared, simulate
 
 FIELDS = ("t", "state", "rotor_speed", "rotor_cmd", "request", "inner_ref", "wrench", "saturated")
 

@@ -13,10 +13,11 @@ import copy
 import numpy as np
 import pytest
 
-from rotorlab.batch import simulate_batch, structure_key, variant
+from rotorlab.batch import simulate_batch, structure_key
 from rotorlab.errors import InputError
-from rotorlab.scenario import load_scenario, parse_scenario
-from rotorlab.simulate import simulate
+from rotorlab.scenario.build import load_scenario, parse_scenario
+from rotorlab.scenario.variants import variant
+from rotorlab.sim.simulate import simulate
 
 #: Result arrays compared element for element (NaN where a quantity does not apply)
 ARRAYS = ("t", "state", "rotor_speed", "rotor_cmd", "request", "inner_ref", "wrench", "saturated")

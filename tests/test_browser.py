@@ -19,10 +19,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rotorlab.animate import write_flight_html
-from rotorlab.io import read_result_csv, write_result_csv, write_vehicle_json
-from rotorlab.result import Result
-from rotorlab.vehicle import load_vehicle
+from rotorlab.output.animate import write_flight_html
+from rotorlab.output.io import read_result_csv, write_result_csv, write_vehicle_json
+from rotorlab.output.result import Result
+from rotorlab.vehicle.build import load_vehicle
 
 CHROMIUM = "/usr/bin/chromium"
 ARGS = [

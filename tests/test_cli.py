@@ -3,7 +3,7 @@
 Each test runs the commands it checks itself, in-process through typer's CliRunner
 (:func:`subprocess_env.invoke`: the real exit code, stdout and stderr apart). Two smoke
 tests run the installed command in a real subprocess, each under its own timeout. The
-Python API round trip (load_scenario, simulate, Result.to_csv, io.read_result_csv) runs
+Python API round trip (load_scenario, simulate, output.io.write_result_csv and read_result_csv) runs
 in-process too.
 """
 
@@ -17,9 +17,9 @@ import numpy as np
 import pytest
 
 import rotorlab
-from rotorlab.io import read_result_csv
+from rotorlab.output.io import read_result_csv, write_canal16, write_result_csv
 from rotorlab.units import rad_s_to_rpm
-from rotorlab.vehicle import PRESETS, load_vehicle, parse_vehicle, preset_path
+from rotorlab.vehicle.build import PRESETS, load_vehicle, parse_vehicle, preset_path
 from subprocess_env import invoke, run_rotorlab
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -446,7 +446,7 @@ def test_api_round_trip(tmp_path: Path) -> None:
     assert isinstance(result, rotorlab.Result)
     assert result.ok and result.status == "ok" and result.message == ""
     assert len(result.t) == sc.n_steps + 1 == 501
-    written = result.to_csv(tmp_path / "result.csv")
+    written = write_result_csv(result, tmp_path / "result.csv")
     assert written == tmp_path / "result.csv"
     back = read_result_csv(written)
     cols = result.columns()
@@ -460,7 +460,7 @@ def test_api_round_trip(tmp_path: Path) -> None:
     assert result.state[0, 3] == pytest.approx(math.radians(5.0))
     assert result.state[0, 4] == pytest.approx(math.radians(-3.0))
     # canal16 through the API has the same rows
-    c16 = result.to_canal16(tmp_path / "r16.csv")
+    c16 = write_canal16(result, tmp_path / "r16.csv")
     h16, d16 = _read_csv(c16)
     assert tuple(h16) == CANAL16 and d16.shape == (501, 16)
 
@@ -474,5 +474,5 @@ def test_api_diverging_result_has_status(tmp_path: Path) -> None:
     assert "singular" in result.message
     assert 2 < len(result.t) < 2001
     assert np.all(np.isfinite(result.state))
-    back = read_result_csv(result.to_csv(tmp_path / "r.csv"))
+    back = read_result_csv(write_result_csv(result, tmp_path / "r.csv"))
     assert len(back["t"]) == len(result.t)

@@ -21,10 +21,11 @@ from rotorlab.config import read_toml
 from rotorlab.control.design import DEFAULT_Q, default_r, hover_lqr_gain, hover_wrench_linearisation
 from rotorlab.dynamics.api import wrench_to_speed
 from rotorlab.layout import G_LQR
+from rotorlab.params import vehicle_params
 from rotorlab.rotation import euler_to_rotation
-from rotorlab.scenario import load_scenario, parse_scenario
-from rotorlab.simulate import simulate
-from rotorlab.vehicle import load_vehicle, parse_vehicle, preset_path
+from rotorlab.scenario.build import load_scenario, parse_scenario
+from rotorlab.sim.simulate import simulate
+from rotorlab.vehicle.build import load_vehicle, parse_vehicle, preset_path
 
 ROOT = Path(__file__).resolve().parents[1]
 DT = 0.002  # rk4; the figure-eight errors agree with dt = 0.001 s to 1e-5 m
@@ -303,7 +304,7 @@ def test_lqr_custom_weights_and_the_gain_the_scenario_flies() -> None:
 
 
 def _modes(v):
-    return v.to_params(desaturation="clip"), v.to_params(desaturation="attitude-priority")
+    return vehicle_params(v, desaturation="clip"), vehicle_params(v, desaturation="attitude-priority")
 
 
 def _deliver(U, p):

@@ -19,8 +19,9 @@ import pyarrow.parquet as pq
 import pytest
 from typer.testing import CliRunner
 
+from rotorlab.analysis.sweep import load_sweep
+from rotorlab.analysis.sweep_run import run_sweep
 from rotorlab.cli import app
-from rotorlab.sweep import load_sweep, run_sweep
 
 BASE = """\
 name = "dask-base"

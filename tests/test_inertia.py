@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rotorlab.inertia import (
+from rotorlab.vehicle.inertia import (
     ArmPart,
     EscPart,
     HubPart,

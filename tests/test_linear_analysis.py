@@ -11,11 +11,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rotorlab.analysis import closed_loop_poles
+from rotorlab.analysis.closed_loop import closed_loop_poles
 from rotorlab.control.design import hover_lqr_gain, hover_wrench_linearisation
 from rotorlab.linearize import jacobians, state_space
-from rotorlab.scenario import parse_scenario
-from rotorlab.vehicle import load_vehicle, preset_path
+from rotorlab.scenario.build import parse_scenario
+from rotorlab.vehicle.build import load_vehicle, preset_path
 
 MODELS = ["body", "hybrid", "simplified", "hover-linear", "quaternion"]
 

@@ -10,10 +10,11 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from rotorlab.dynamics.api import wrench_to_speed
-from rotorlab.mixer import allocation_matrix, inverse_allocation, to_frd
-from rotorlab.scenario import parse_scenario
-from rotorlab.simulate import simulate
-from rotorlab.vehicle import load_vehicle, parse_vehicle
+from rotorlab.params import vehicle_params
+from rotorlab.scenario.build import parse_scenario
+from rotorlab.sim.simulate import simulate
+from rotorlab.vehicle.build import load_vehicle, parse_vehicle
+from rotorlab.vehicle.mixer import allocation_matrix, inverse_allocation, to_frd
 
 RPM = 2.0 * math.pi / 60.0
 # Quad-Sim coefficients (appendix A), converted from per-RPM^2 by hand
@@ -224,7 +225,7 @@ def test_wrench_to_speed_inverts_random_vehicles(arms, omega):
                           np.array([1.0, -1.0, 1.0, -1.0]), 1e-5, 2e-7)
     assume(np.linalg.cond(A) < 1e6)
     v = parse_vehicle(data, "random.toml")
-    p = v.to_params()
+    p = vehicle_params(v)
     om = np.array(omega)
     U = v.mixer @ om**2
     out = np.zeros(4)
@@ -241,7 +242,7 @@ def test_wrench_to_speed_inverts_random_vehicles(arms, omega):
 def _inverse(v, U):
     out = np.zeros(4)
     sat = np.zeros(4, dtype=np.uint8)
-    wrench_to_speed(np.array(U, dtype=float), v.to_params(), out, sat)
+    wrench_to_speed(np.array(U, dtype=float), vehicle_params(v), out, sat)
     return out, sat
 
 

@@ -10,11 +10,12 @@ import pytest
 from rotorlab.dynamics.api import state_derivative, throttle_to_speed
 from rotorlab.dynamics.registry import MODEL_NAMES
 from rotorlab.layout import ND, S_ATT, S_RATE, S_ROTOR, S_VEL
+from rotorlab.params import vehicle_params
 from rotorlab.rotation import euler_to_rotation
-from rotorlab.scenario import parse_scenario
-from rotorlab.simulate import model_state as from_canonical
-from rotorlab.simulate import simulate
-from rotorlab.vehicle import load_vehicle, parse_vehicle
+from rotorlab.scenario.build import parse_scenario
+from rotorlab.sim.pack import model_state as from_canonical
+from rotorlab.sim.simulate import simulate
+from rotorlab.vehicle.build import load_vehicle, parse_vehicle
 
 RPM = 2.0 * math.pi / 60.0
 MODEL_BODY, MODEL_HYBRID, MODEL_SIMPLIFIED, MODEL_HOVER_LINEAR, MODEL_QUATERNION = MODEL_NAMES
@@ -91,7 +92,7 @@ def test_body_model_is_lecture_eq37_by_hand(seed):
         "psi": (sf * q + cf * r) / ct,
     }
     x = from_canonical(MODEL_BODY, c, om)
-    f = _deriv(MODEL_BODY, x, VEH.to_params(drag=False))
+    f = _deriv(MODEL_BODY, x, vehicle_params(VEH, drag=False))
     slots = {"x": 0, "y": 1, "z": 2, "phi": S_ATT, "theta": S_ATT + 1, "psi": S_ATT + 2,
              "u": S_VEL, "v": S_VEL + 1, "w": S_VEL + 2, "p": S_RATE, "q": S_RATE + 1, "r": S_RATE + 2}
     for name, want in expected.items():
@@ -105,7 +106,7 @@ def test_full_inertia_matrix_uses_the_general_euler_equation():
     rng = np.random.default_rng(3)
     c, om = _random_state(rng)
     x = from_canonical(MODEL_BODY, c, om)
-    f = _deriv(MODEL_BODY, x, veh.to_params(drag=False))
+    f = _deriv(MODEL_BODY, x, vehicle_params(veh, drag=False))
     w = c[9:12]
     O = om
     tau = np.array([D * CT * (O[1]**2 - O[3]**2), D * CT * (O[2]**2 - O[0]**2),
@@ -127,7 +128,7 @@ def test_hybrid_and_quaternion_are_the_body_model_in_other_coordinates(seed):
     rng = np.random.default_rng(100 + seed)
     c, om = _random_state(rng)
     dist = rng.uniform(-2.0, 2.0, ND)
-    p = VEH_DRAG.to_params()
+    p = vehicle_params(VEH_DRAG)
     fb = _deriv(MODEL_BODY, from_canonical(MODEL_BODY, c, om), p, dist)
     fh = _deriv(MODEL_HYBRID, from_canonical(MODEL_HYBRID, c, om), p, dist)
     fq = _deriv(MODEL_QUATERNION, from_canonical(MODEL_QUATERNION, c, om), p, dist)
@@ -199,8 +200,8 @@ def test_gyroscopic_torque_sign_in_the_derivative():
     c[9:12] = [0.7, -1.3, 0.4]
     om = np.array([600.0, 400.0, 600.0, 400.0])  # U2 = U3 = 0, Obar = 400
     x = from_canonical(MODEL_BODY, c, om)
-    on = _deriv(MODEL_BODY, x, VEH.to_params(gyroscopic=True))
-    off = _deriv(MODEL_BODY, x, VEH.to_params(gyroscopic=False))
+    on = _deriv(MODEL_BODY, x, vehicle_params(VEH, gyroscopic=True))
+    off = _deriv(MODEL_BODY, x, vehicle_params(VEH, gyroscopic=False))
     obar = 400.0
     p, q = 0.7, -1.3
     np.testing.assert_allclose(on[S_RATE:S_RATE + 3] - off[S_RATE:S_RATE + 3],
@@ -260,8 +261,8 @@ def test_drag_reduces_to_eq52_near_hover(model, eps):
     c[9:12] = eps * rng.uniform(-1, 1, 3)
     om = np.full(4, VEH.hover_speed_rad_s)
     x = from_canonical(mid, c, om)
-    f_on = _deriv(mid, x, VEH_DRAG.to_params(drag=True))
-    f_off = _deriv(mid, x, VEH_DRAG.to_params(drag=False))
+    f_on = _deriv(mid, x, vehicle_params(VEH_DRAG, drag=True))
+    f_off = _deriv(mid, x, vehicle_params(VEH_DRAG, drag=False))
     drag = f_on - f_off
     k1, k2, k3, k4, k5, k6 = K_DRAG
     L = D
@@ -283,14 +284,15 @@ def test_drag_exact_at_level_attitude():
     om = np.full(4, VEH.hover_speed_rad_s)
     for model in (MODEL_BODY, MODEL_HYBRID, MODEL_QUATERNION, MODEL_SIMPLIFIED, MODEL_HOVER_LINEAR):
         x = from_canonical(model, c, om)
-        d = _deriv(model, x, VEH_DRAG.to_params(drag=True)) - _deriv(model, x, VEH_DRAG.to_params(drag=False))
+        on, off = vehicle_params(VEH_DRAG, drag=True), vehicle_params(VEH_DRAG, drag=False)
+        d = _deriv(model, x, on) - _deriv(model, x, off)
         np.testing.assert_allclose(d[S_VEL:S_VEL + 3], -np.array(K_DRAG[:3]) * c[6:9] / M, rtol=1e-12)
 
 
 # --------------------------------------------------------------------------- motor chain
 
 QS = load_vehicle("quadsim-plus")
-QP = QS.to_params()
+QP = vehicle_params(QS)
 
 
 def _rpm(thr):

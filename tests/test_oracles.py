@@ -7,54 +7,62 @@ import math
 import numpy as np
 import pytest
 
-from rotorlab import oracles
+from rotorlab import validation
 from rotorlab.linearize import input_names, jacobians, state_names
-from rotorlab.oracles import ORACLES, OracleResult
-from rotorlab.vehicle import load_vehicle
+from rotorlab.validation import (
+    ORACLES,
+    integration,
+    linearisation,
+    mixer_inertia,
+    model_agreement,
+    rigid_body,
+)
+from rotorlab.validation.common import OracleResult, oracle_result
+from rotorlab.vehicle.build import load_vehicle
 
 #: The tolerance of every oracle, pinned here as a literal (copied from the reference in
-#: src/rotorlab/oracles.py, with the error measured when it was pinned), so that loosening
+#: src/rotorlab/validation/, with the error measured when it was pinned), so that loosening
 #: a tolerance there makes these tests fail. Oracle function: (MODEL.md section 8 item,
 #: result name, tolerance).
 PINNED: dict = {
     # 1. hover drift [m]; measured 1.2e-10
-    oracles.hover_drift: (1, "hover-drift", 1e-9),
+    rigid_body.hover_drift: (1, "hover-drift", 1e-9),
     # 2. free fall [m]; measured 5.6e-11
-    oracles.free_fall: (2, "free-fall", 1e-9),
+    rigid_body.free_fall: (2, "free-fall", 1e-9),
     # 2. tumbling free fall, world position [m]; measured 1.2e-10
-    oracles.free_fall_tumbling: (2, "free-fall-tumbling", 1e-8),
+    rigid_body.free_fall_tumbling: (2, "free-fall-tumbling", 1e-8),
     # 3. torque-free energy / momentum drift (relative); measured 1.4e-11
-    oracles.torque_free_conservation: (3, "torque-free-conservation", 1e-6),
+    rigid_body.torque_free_conservation: (3, "torque-free-conservation", 1e-6),
     # 3. intermediate axis: 1 + min cos; measured 1.3e-4
-    oracles.torque_free_intermediate_axis_flips: (3, "torque-free-intermediate-flips", 0.1),
+    rigid_body.torque_free_intermediate_axis_flips: (3, "torque-free-intermediate-flips", 0.1),
     # 3. extreme axes: max angle to the spin axis [rad]; measured 0.040
-    oracles.torque_free_extreme_axes_stable: (3, "torque-free-extreme-axes-stable", 0.1),
+    rigid_body.torque_free_extreme_axes_stable: (3, "torque-free-extreme-axes-stable", 0.1),
     # 4. body vs hybrid, max state difference; measured 5.6e-13
-    oracles.body_vs_hybrid: (4, "body-vs-hybrid", 1e-9),
+    model_agreement.body_vs_hybrid: (4, "body-vs-hybrid", 1e-9),
     # 4. quaternion vs body, max state difference; measured 8.4e-14
-    oracles.quaternion_vs_body: (4, "quaternion-vs-body", 1e-9),
+    model_agreement.quaternion_vs_body: (4, "quaternion-vs-body", 1e-9),
     # 5. simplified model, |p - 2|; measured 4.7e-3
-    oracles.simplified_convergence: (5, "simplified-convergence", 0.2),
+    model_agreement.simplified_convergence: (5, "simplified-convergence", 0.2),
     # 5. hover-linear model, |p - 2|; measured 5.4e-3
-    oracles.hover_linear_convergence: (5, "hover-linear-convergence", 0.2),
+    model_agreement.hover_linear_convergence: (5, "hover-linear-convergence", 0.2),
     # 6. mixer round trip (scaled); measured 2.5e-15
-    oracles.mixer_round_trip: (6, "mixer-round-trip", 1e-12),
+    mixer_inertia.mixer_round_trip: (6, "mixer-round-trip", 1e-12),
     # 6. preset mixers against their sources (relative); measured 3.1e-17
-    oracles.mixer_presets_match_sources: (6, "mixer-presets-match-sources", 1e-12),
+    mixer_inertia.mixer_presets_match_sources: (6, "mixer-presets-match-sources", 1e-12),
     # 7. hover Jacobians against lecture eq 46 (relative); measured 1.1e-10
-    oracles.linearisation_structure: (7, "linearisation-structure", 1e-6),
+    linearisation.linearisation_structure: (7, "linearisation-structure", 1e-6),
     # 7. open-loop eigenvalues at hover [1/s]; measured 0
-    oracles.linearisation_eigenvalues: (7, "linearisation-eigenvalues", 1e-6),
+    linearisation.linearisation_eigenvalues: (7, "linearisation-eigenvalues", 1e-6),
     # 8. RK4, |order - 4|; measured 0.033
-    oracles.rk4_order: (8, "rk4-order", 0.2),
+    integration.rk4_order: (8, "rk4-order", 0.2),
     # 9. motor lag, fraction reached at tau_m; measured 3.1e-11
-    oracles.motor_lag: (9, "motor-lag", 1e-6),
+    integration.motor_lag: (9, "motor-lag", 1e-6),
     # 10. component inertia, correct formula [last published digits]; measured 0.37
-    oracles.inertia_components_correct: (10, "inertia-components-correct", 0.5),
+    mixer_inertia.inertia_components_correct: (10, "inertia-components-correct", 0.5),
     # 10. component inertia, kit formula [last published digits]; measured 0.34
-    oracles.inertia_components_kit: (10, "inertia-components-kit", 0.5),
+    mixer_inertia.inertia_components_kit: (10, "inertia-components-kit", 0.5),
     # 10. point masses against the formulas (relative); measured 4.8e-5
-    oracles.inertia_point_masses: (10, "inertia-point-masses", 5e-4),
+    mixer_inertia.inertia_point_masses: (10, "inertia-point-masses", 5e-4),
 }
 
 
@@ -81,25 +89,25 @@ def test_oracles_cover_model_md_items_in_order():
 
 
 def test_run_all_returns_one_result_per_oracle():
-    results = oracles.run_all()
+    results = validation.run_all()
     assert [r.name for r in results] == [PINNED[f][1] for f in ORACLES]
     assert [r.tolerance for r in results] == [PINNED[f][2] for f in ORACLES]
     assert all(r.passed for r in results), [r.name for r in results if not r.passed]
 
 
 def test_a_failing_measurement_is_reported_as_failed(monkeypatch):
-    bad = oracles._result("x", "d", 2.0, 1.0, "detail")
-    nan = oracles._result("x", "d", float("nan"), 1.0, "detail")
-    vetoed = oracles._result("x", "d", 0.5, 1.0, "detail", passed=False)
+    bad = oracle_result("x", "d", 2.0, 1.0, "detail")
+    nan = oracle_result("x", "d", float("nan"), 1.0, "detail")
+    vetoed = oracle_result("x", "d", 0.5, 1.0, "detail", passed=False)
     assert not bad.passed and not nan.passed and not vetoed.passed
-    assert oracles._result("x", "d", 1.0, 1.0, "detail").passed
+    assert oracle_result("x", "d", 1.0, 1.0, "detail").passed
 
     def broken():
         """A broken oracle."""
         raise RuntimeError("boom")
 
-    monkeypatch.setattr(oracles, "ORACLES", (broken,))
-    (res,) = oracles.run_all()
+    monkeypatch.setattr(validation, "ORACLES", (broken,))
+    (res,) = validation.run_all()
     assert not res.passed and "boom" in res.detail and res.name == "broken"
 
 

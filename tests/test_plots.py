@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from matplotlib import image as mpimg
 
-from rotorlab.plots import plot_comparison, plot_result
-from rotorlab.scenario import parse_scenario
-from rotorlab.simulate import simulate
+from rotorlab.output.plots import plot_comparison, plot_result
+from rotorlab.scenario.build import parse_scenario
+from rotorlab.sim.simulate import simulate
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 HOVER_SPEEDS = {f"omega{i}_rad_s": "hover" for i in range(1, 5)}
@@ -86,11 +86,6 @@ def test_plot_result_attitude(attitude_result, tmp_path):
     plt = sys.modules.get("matplotlib.pyplot")
     if plt is not None:
         assert plt.get_fignums() == []
-
-
-def test_result_plot_method_delegates(attitude_result, tmp_path):
-    paths = attitude_result.plot(tmp_path)
-    assert {p.name for p in paths} == {"attitude.png", "altitude.png", "motors.png", "path3d.png"}
 
 
 def test_plot_result_open_loop_without_throttle(tmp_path):

@@ -10,9 +10,10 @@ import numpy as np
 import pytest
 
 from rotorlab.layout import G_HOVER, G_ILIM, G_KD, G_KI, G_KP, G_POS_KD, G_POS_KP, G_TILT, NG
-from rotorlab.scenario import QUADSIM_GAINS, Scenario, load_scenario, parse_scenario
-from rotorlab.signals import Constant, Step, Sum, Table
-from rotorlab.vehicle import load_vehicle
+from rotorlab.scenario.build import Scenario, load_scenario, parse_scenario
+from rotorlab.scenario.gains import QUADSIM_GAINS
+from rotorlab.scenario.signals import Constant, Step, Sum, Table
+from rotorlab.vehicle.build import load_vehicle
 
 ROOT = Path(__file__).resolve().parents[1]
 RPM = 2 * math.pi / 60

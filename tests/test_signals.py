@@ -1,4 +1,4 @@
-"""Tests for rotorlab.signals: values at breakpoints, scaling, parsing and rejection."""
+"""Tests for rotorlab.scenario.signals: values at breakpoints, scaling, parsing and rejection."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from pydantic import BaseModel, TypeAdapter, ValidationError
 
-from rotorlab.signals import (
+from rotorlab.scenario.signals import (
     Constant,
     Ramp,
     SignalField,

@@ -86,9 +86,10 @@ def test_parsing_an_lqr_scenario_does_not_import_python_control() -> None:
 
 def test_public_names_load_on_first_use() -> None:
     code = (
-        "import rotorlab.simulate\n"  # the submodule first: the name stays the function
+        "import rotorlab.sim.simulate\n"  # the module that defines it first: the name is the function
         "import rotorlab\n"
         "assert callable(rotorlab.simulate) and rotorlab.simulate.__name__ == 'simulate'\n"
+        "assert rotorlab.simulate is rotorlab.sim.simulate.simulate\n"
         "for name in rotorlab.__all__ + ['__version__']:\n"
         "    assert name in dir(rotorlab), name\n"
         "    getattr(rotorlab, name)\n"

@@ -23,13 +23,14 @@ import pyarrow.parquet as pq
 import pytest
 from typer.testing import CliRunner
 
-from rotorlab.batch import variant
+from rotorlab.analysis.metrics import channel_metrics, max_tilt_rad, step_metrics
+from rotorlab.analysis.sweep import load_sweep
+from rotorlab.analysis.sweep_run import run_sweep
 from rotorlab.cli import app
 from rotorlab.errors import InputError
-from rotorlab.metrics import channel_metrics, max_tilt_rad, step_metrics
-from rotorlab.simulate import simulate
-from rotorlab.sweep import load_sweep, run_sweep
-from rotorlab.vehicle import load_vehicle
+from rotorlab.scenario.variants import variant
+from rotorlab.sim.simulate import simulate
+from rotorlab.vehicle.build import load_vehicle
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 PRESET = load_vehicle("quadsim-plus")

@@ -1,4 +1,4 @@
-"""Tests for rotorlab.trajectory: closed forms per kind, minimum-snap optimality, yaw, rejection."""
+"""Tests for rotorlab.scenario.trajectory: closed forms per kind, minimum-snap optimality, yaw, rejection."""
 
 from __future__ import annotations
 
@@ -14,19 +14,17 @@ from pydantic import BaseModel, ValidationError
 
 from rotorlab.config import validate
 from rotorlab.errors import InputError
-from rotorlab.trajectory import (
+from rotorlab.scenario.trajectory import TrajectoryField, parse_trajectory
+from rotorlab.scenario.trajectory.base import (
     FOLLOW_MIN_SPEED_M_S,
-    Circle,
-    Lissajous,
-    MinimumSnap,
-    TrajectoryField,
     TrajectorySample,
-    Waypoints,
     YawFixed,
     YawFollow,
     YawRate,
-    parse_trajectory,
 )
+from rotorlab.scenario.trajectory.minimum_snap import MinimumSnap
+from rotorlab.scenario.trajectory.periodic import Circle, Lissajous
+from rotorlab.scenario.trajectory.waypoints import Waypoints
 
 
 def pts(*rows: tuple[float, ...]) -> list[dict[str, float]]:

@@ -1,4 +1,4 @@
-"""rotorlab.tune: ITAE, step_info metrics, the gain search, the tuned file and ``rotorlab tune``.
+"""rotorlab.analysis.tune: ITAE, step_info metrics, the gain search, the tuned file and ``rotorlab tune``.
 
 The search runs on a shortened copy of the Quad-Sim demo (4.5 s at dt = 2 ms, every 5th
 row kept, the yaw step moved to 3.5 s so that every channel steps), with small
@@ -17,23 +17,15 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from rotorlab.batch import variant
-from rotorlab.metrics import max_tilt_rad
-from rotorlab.scenario import load_scenario, parse_scenario
-from rotorlab.simulate import simulate
-from rotorlab.tune import (
-    default_parameters,
-    evaluate,
-    itae,
-    itae_channels,
-    overrides_for,
-    step_info_arrays,
-    step_info_metrics,
-    tune,
-    tuned_path,
-    write_tuned,
-)
-from rotorlab.vehicle import preset_path
+from rotorlab.analysis.itae import itae, itae_channels
+from rotorlab.analysis.metrics import max_tilt_rad
+from rotorlab.analysis.step_info import step_info_arrays, step_info_metrics
+from rotorlab.analysis.tune import evaluate, tune, tuned_path, write_tuned
+from rotorlab.analysis.tune_parameters import default_parameters, overrides_for
+from rotorlab.scenario.build import load_scenario, parse_scenario
+from rotorlab.scenario.variants import variant
+from rotorlab.sim.simulate import simulate
+from rotorlab.vehicle.build import preset_path
 
 ROOT = Path(__file__).resolve().parents[1]
 DEMO = ROOT / "examples" / "quadsim_demo.toml"

@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 from rotorlab.errors import InputError
-from rotorlab.scenario import parse_scenario
-from rotorlab.simulate import simulate
-from rotorlab.vehicle import preset_path
+from rotorlab.scenario.build import parse_scenario
+from rotorlab.sim.simulate import simulate
+from rotorlab.vehicle.build import preset_path
 
 BASE = {"vehicle": "quadsim-plus", "dt_s": 0.001, "duration_s": 0.5, "controller": {"type": "quadsim-pid"}}
 

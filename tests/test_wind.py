@@ -1,4 +1,4 @@
-"""Tests for rotorlab.wind: constant wind, the 1-cosine gust, Dryden turbulence, parsing."""
+"""Tests for rotorlab.scenario.wind: constant wind, the 1-cosine gust, Dryden turbulence, parsing."""
 
 from __future__ import annotations
 
@@ -9,17 +9,9 @@ import pytest
 from pydantic import BaseModel, ValidationError
 from scipy.signal import welch
 
-from rotorlab.wind import (
-    ConstantWind,
-    DiscreteGust,
-    DrydenTurbulence,
-    WindField,
-    WindSum,
-    dryden_psd,
-    low_altitude_turbulence,
-    parse_wind,
-    sample_wind,
-)
+from rotorlab.scenario.wind import WindField, WindSum, parse_wind, sample_wind
+from rotorlab.scenario.wind.dryden import DrydenTurbulence, dryden_psd, low_altitude_turbulence
+from rotorlab.scenario.wind.gust import ConstantWind, DiscreteGust
 
 FS_HZ = 100.0
 N_LONG = 2**20  # 1 048 576 samples at 100 Hz = 10 486 s

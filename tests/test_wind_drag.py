@@ -17,11 +17,12 @@ from rotorlab.config import read_toml
 from rotorlab.dynamics.api import state_derivative
 from rotorlab.dynamics.registry import MODEL_NAMES, MODELS
 from rotorlab.layout import D_WIND_W, ND, S_VEL
+from rotorlab.params import vehicle_params
 from rotorlab.rotation import euler_to_rotation
-from rotorlab.scenario import parse_scenario
-from rotorlab.simulate import model_state as from_canonical
-from rotorlab.simulate import simulate
-from rotorlab.vehicle import parse_vehicle, preset_path
+from rotorlab.scenario.build import parse_scenario
+from rotorlab.sim.pack import model_state as from_canonical
+from rotorlab.sim.simulate import simulate
+from rotorlab.vehicle.build import parse_vehicle, preset_path
 
 ROOT = Path(__file__).resolve().parents[1]
 MODEL_LIST = MODEL_NAMES  # body, hybrid, simplified, hover-linear, quaternion
@@ -47,7 +48,7 @@ def test_drag_force_is_minus_k_times_the_air_relative_velocity(model: str) -> No
     m (a_w + g e_z) must equal -diag(k) (V_w - wind) for any attitude, velocity and wind
     (level attitude for the hover-linear model, which takes R = I)."""
     v = parse_vehicle(_draggy_vehicle_data(), "draggy.toml")
-    p = v.to_params(drag=True)
+    p = vehicle_params(v, drag=True)
     mid = model
     rng = np.random.default_rng(11)
     k = np.array(K)
@@ -237,7 +238,7 @@ def test_dryden_with_a_mean_wind_in_the_example_scenario() -> None:
     """examples/wind_gust_dryden.toml (cascade, 3 m/s mean wind + turbulence + side gust):
     the integrators take out the mean drag, the flight stays within 0.2 m of the hover point
     (measured 0.104 m at the gust), and reruns agree exactly."""
-    from rotorlab.scenario import load_scenario
+    from rotorlab.scenario.build import load_scenario
 
     sc = load_scenario(ROOT / "examples" / "wind_gust_dryden.toml")
     assert sc.drag and sc.vehicle.drag[0] > 0.0

@@ -22,12 +22,12 @@ __version__ = "0.1.0"
 #: public name -> the submodule that defines it
 _LAZY = {
     "InputError": "errors",
-    "Result": "result",
-    "Scenario": "scenario",
-    "load_scenario": "scenario",
-    "simulate": "simulate",
+    "Result": "output.result",
+    "Scenario": "scenario.build",
+    "load_scenario": "scenario.build",
+    "simulate": "sim.simulate",
     "Vehicle": "vehicle",
-    "load_vehicle": "vehicle",
+    "load_vehicle": "vehicle.build",
 }
 
 
@@ -46,11 +46,13 @@ def __dir__() -> list[str]:
 
 
 class _Package(_ModuleType):
-    """``rotorlab.simulate`` is the function, as it always was, even after the submodule
-    ``rotorlab.simulate`` is imported (which would otherwise rebind the name to the module)."""
+    """A public name stays what it names: ``rotorlab.simulate`` is the function, as it always
+    was. Importing a submodule binds it on its package, so a submodule named like a public
+    name (there was a ``rotorlab/simulate.py``) would rebind that name to the module; the
+    value is then taken from the module instead."""
 
     def __setattr__(self, name: str, value) -> None:
-        if name in _LAZY and _LAZY[name] == name and isinstance(value, _ModuleType):
+        if name in _LAZY and isinstance(value, _ModuleType) and hasattr(value, name):
             value = getattr(value, name)
         super().__setattr__(name, value)
 

@@ -37,3 +37,14 @@ class InputError(Exception):
             message = f"{head}: got {value!r}, expected {expected}"
         super().__init__(message)
 
+
+
+def key_error(file: str, key: str, value: Any, expected: str) -> InputError:
+    """The InputError of one bad key: ``FILE: key 'KEY': got VALUE, expected EXPECTED``."""
+    return InputError(
+        f"{file}: key '{key}': got {value!r}, expected {expected}",
+        file=file,
+        key=key,
+        value=value,
+        expected=expected,
+    )

@@ -1,7 +1,7 @@
 """Jacobians of a model's dynamics about a trim point, by central differences.
 
 :func:`jacobians` returns A = d(c_dot)/dc (12, 12) and B = d(c_dot)/d(Omega) (12, 4),
-where c is the **canonical** 12-state of :mod:`rotorlab.result`
+where c is the **canonical** 12-state of :mod:`rotorlab.output.result`
 (x y z [m], phi theta psi [rad], u v w [m/s, body], p q r [rad/s, body]) and Omega
 the four rotor speeds [rad/s], whatever coordinates the chosen model integrates in.
 
@@ -33,6 +33,7 @@ import numpy as np
 
 from .dynamics.registry import MODELS, ModelEntry, model_entry
 from .layout import NC, S_ATT, S_POS, S_RATE, S_VEL
+from .params import vehicle_params
 from .rotation import euler_rate_matrix, euler_rate_matrix_inverse, euler_to_rotation
 
 __all__ = [
@@ -62,7 +63,7 @@ def canonical_derivative(
     """c_dot (12,) of the canonical state c (12,) under model ``model``.
 
     rotor_speed (4,) [rad/s] held (instantaneous motors); params (NP,) from
-    :meth:`rotorlab.vehicle.Vehicle.to_params`; no disturbance.
+    :func:`rotorlab.params.vehicle_params`; no disturbance.
     """
     from .dynamics.api import state_derivative
     from .dynamics.coordinates import from_canonical
@@ -127,7 +128,7 @@ def jacobians(
             every rotor.
         eps: relative step of the central differences.
         drag, gyroscopic: switch the drag terms and the rotor gyroscopic torque on or
-            off (as :meth:`Vehicle.to_params`).
+            off (as :func:`rotorlab.params.vehicle_params`).
         method: "central" differences (error O(eps^2)) or "complex-step" (the compiled
             model evaluated at c + i h: no subtractive cancellation, exact to rounding
             for h = 1e-30).
@@ -143,7 +144,7 @@ def jacobians(
         om0 = np.full(4, vehicle.hover_speed_rad_s)
     else:
         om0 = np.array(rotor_trim, dtype=float).reshape(4)
-    p = vehicle.to_params(drag=drag, gyroscopic=gyroscopic)
+    p = vehicle_params(vehicle, drag=drag, gyroscopic=gyroscopic)
     if method not in ("central", "complex-step"):
         raise ValueError(f"method: got {method!r}, expected 'central' or 'complex-step'")
 

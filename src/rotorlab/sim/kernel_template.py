@@ -19,7 +19,7 @@ from __future__ import annotations
 import importlib
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from rotorlab.dynamics import actuation as _actuation
 from rotorlab.layout import NC, ND, NG, NP, NR, NX, P_MIX, P_TAU, S_ROTOR, STATUS_OK
@@ -197,9 +197,10 @@ def fly_block(b, x0, params, gains, refs, dist, dt, n_steps, ctrl_every, record_
             break
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, nogil=True)
 def run(x0, params, gains, refs, dist, dt, n_steps, ctrl_every, record_every, out):
-    """Fly a batch of N vehicles, blocks of LANES in parallel over the cores.
+    """Fly a batch of N vehicles, block after block of LANES, on the calling thread (it
+    releases the GIL: rotorlab.sim.threads flies slices of a batch on several threads).
 
     x0 (N, NX) initial states; params (N, NP); gains (N or 1, NG); refs (N or 1, K, NR)
     references at the controller updates; dist (N or 1, T, ND) disturbances per plant
@@ -207,14 +208,5 @@ def run(x0, params, gains, refs, dist, dt, n_steps, ctrl_every, record_every, ou
     controller update; record_every plant steps per output row. ``out``
     (rotorlab.sim.outputs.Outputs) is written in place.
     """
-    n_blocks = (x0.shape[0] + LANES - 1) // LANES
-    for b in prange(n_blocks):
-        fly_block(b, x0, params, gains, refs, dist, dt, n_steps, ctrl_every, record_every, out)
-
-
-@njit(cache=True)
-def run_serial(x0, params, gains, refs, dist, dt, n_steps, ctrl_every, record_every, out):
-    """:func:`run` on the calling thread: for a batch of one block (waking the thread pool
-    for a single block costs more than it gives)."""
     for b in range((x0.shape[0] + LANES - 1) // LANES):
         fly_block(b, x0, params, gains, refs, dist, dt, n_steps, ctrl_every, record_every, out)

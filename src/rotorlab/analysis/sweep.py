@@ -1,0 +1,225 @@
+"""Parameter sweeps, defined: a grid, a list, or Monte Carlo draws over any scenario parameter.
+
+A sweep file names a base scenario and parameters (dotted keys into the scenario file);
+:func:`load_sweep` validates it and expands it into one override mapping per run (a
+:class:`Sweep`). Flying them, the metrics and the tables: :mod:`rotorlab.analysis.sweep_run`.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+from pydantic import Field, model_validator
+
+from ..batch import DEFAULT_CHUNK
+from ..config import StrictModel, read_toml, validate
+from ..errors import InputError
+from ..layout import NC
+from ..scenario.build import Scenario, load_scenario
+from ..scenario.variants import get_dotted, variant, vehicle_table
+
+# --------------------------------------------------------------------------- schema
+
+
+class ParameterSpec(StrictModel):
+    key: str = Field(min_length=1)
+    values: tuple[Any, ...] | None = None
+    distribution: Literal["uniform", "normal", "lognormal"] | None = None
+    low: float | None = None
+    high: float | None = None
+    mean: float | None = None
+    std: float | None = Field(default=None, ge=0)
+    sigma: float | None = Field(default=None, ge=0)
+    relative: bool = False
+
+    @model_validator(mode="after")
+    def _one_kind(self):
+        if (self.values is None) == (self.distribution is None):
+            raise ValueError("either 'values' or a 'distribution'")
+        if self.values is not None and len(self.values) == 0:
+            raise ValueError("at least one value")
+        need = {"uniform": ("low", "high"), "normal": ("mean", "std"), "lognormal": ("mean", "sigma")}
+        if self.distribution is not None:
+            missing = [k for k in need[self.distribution] if getattr(self, k) is None]
+            if missing:
+                raise ValueError(f"{', '.join(missing)} for a {self.distribution} distribution")
+            if self.distribution == "uniform" and not self.low < self.high:
+                raise ValueError("low < high for a uniform distribution")
+        return self
+
+
+class SweepFile(StrictModel):
+    name: str = ""
+    scenario: str
+    mode: Literal["grid", "list", "monte-carlo"]
+    samples: int | None = Field(default=None, ge=1)
+    seed: int | None = None
+    chunk_size: int = Field(default=DEFAULT_CHUNK, ge=1)
+    output_every: int | None = Field(default=None, ge=1)
+    fixed: dict[str, Any] = {}  # overrides applied to every run (dotted keys)
+    parameters: tuple[ParameterSpec, ...] = Field(min_length=1)
+
+    @model_validator(mode="after")
+    def _mode(self):
+        kinds = {p.distribution is not None for p in self.parameters}
+        if self.mode == "monte-carlo":
+            if kinds != {True}:
+                raise ValueError("a distribution for every parameter of a monte-carlo sweep")
+            if self.samples is None:
+                raise ValueError("'samples' for a monte-carlo sweep")
+        else:
+            if kinds != {False}:
+                raise ValueError(f"'values' (not a distribution) for every parameter of a {self.mode} sweep")
+            if self.samples is not None:
+                raise ValueError(f"no 'samples' in a {self.mode} sweep (the values set the runs)")
+        if self.mode == "list":
+            lengths = {len(p.values) for p in self.parameters}
+            if len(lengths) > 1:
+                raise ValueError("the same number of values for every parameter of a list sweep")
+        keys = [p.key for p in self.parameters]
+        if len(set(keys)) != len(keys):
+            raise ValueError("each parameter key once")
+        return self
+
+
+@dataclass(frozen=True, eq=False)
+class Sweep:
+    """A validated sweep: the base scenario and one override mapping per run."""
+
+    name: str
+    source: str
+    base: Scenario
+    overrides: tuple[dict[str, Any], ...]
+    columns: tuple[dict[str, Any], ...]  # the parameter values recorded per run
+    seed: int | None
+    chunk_size: int
+    mode: str
+    parameter_names: tuple[str, ...] = field(default=())
+
+
+def _scaled(base_value: Any, factor: float, key: str, file: str) -> Any:
+    if isinstance(base_value, bool) or base_value is None:
+        raise InputError(
+            f"{file}: parameter '{key}': relative needs a numeric base value, found {base_value!r}",
+            file=file,
+            key=key,
+        )
+    if isinstance(base_value, int | float):
+        return float(base_value) * factor
+    if isinstance(base_value, list | tuple):
+        return [_scaled(v, factor, key, file) for v in base_value]
+    raise InputError(
+        f"{file}: parameter '{key}': relative needs a number or a list of numbers, found {base_value!r}",
+        file=file,
+        key=key,
+    )
+
+
+def _base_value(base: Scenario, key: str, file: str) -> Any:
+    data = dict(base.raw or {})
+    if key.startswith("vehicle."):
+        data["vehicle"] = vehicle_table(data["vehicle"], Path(base.base_dir))
+    try:
+        return get_dotted(data, key)
+    except KeyError:
+        raise InputError(
+            f"{file}: parameter '{key}': relative needs a value in the base scenario, and it has none",
+            file=file,
+            key=key,
+        ) from None
+
+
+def _check_key(base: Scenario, key: str, file: str) -> None:
+    """A parameter key the scenario does not know is a mistake in the sweep file, not a failed run."""
+    try:
+        probe = _base_value(base, key, file)
+    except InputError:
+        probe = 1.0  # not in the base scenario: try a number there
+    try:
+        variant(base, {key: probe})
+    except InputError as exc:
+        if exc.key == key and "no such key" in (exc.expected or ""):
+            raise InputError(
+                f"{file}: parameter '{key}': not a key of scenario {base.source}", file=file, key=key
+            ) from None
+
+
+def _draw(p: ParameterSpec, rng: np.random.Generator, n: int) -> np.ndarray:
+    if p.distribution == "uniform":
+        return rng.uniform(p.low, p.high, n)
+    if p.distribution == "normal":
+        return rng.normal(p.mean, p.std, n)
+    return rng.lognormal(p.mean, p.sigma, n)
+
+
+def build_sweep(spec: SweepFile, source: str, base_dir: Path) -> Sweep:
+    """Expand the sweep's parameters into per-run overrides."""
+    spath = Path(spec.scenario)
+    base = load_scenario(spath if spath.is_absolute() else base_dir / spath)
+    if spec.fixed:
+        base = variant(base, spec.fixed)
+    params = spec.parameters
+    seed = spec.seed
+    if spec.mode == "grid":
+        draws = list(itertools.product(*[p.values for p in params]))
+    elif spec.mode == "list":
+        draws = list(zip(*[p.values for p in params], strict=True))
+    else:
+        if seed is None:
+            seed = int(np.random.SeedSequence().entropy % (2**31))
+        rng = np.random.default_rng(seed)
+        cols = [_draw(p, rng, spec.samples) for p in params]
+        draws = [tuple(float(c[i]) for c in cols) for i in range(spec.samples)]
+    for p in params:
+        _check_key(base, p.key, source)
+    base_values = {p.key: _base_value(base, p.key, source) for p in params if p.relative}
+    overrides, columns = [], []
+    for row in draws:
+        o: dict[str, Any] = {}
+        c: dict[str, Any] = {}
+        for p, v in zip(params, row, strict=True):
+            if p.relative:
+                o[p.key] = _scaled(base_values[p.key], float(v), p.key, source)
+                c[f"{p.key} (factor)"] = float(v)
+            else:
+                o[p.key] = v
+                c[p.key] = v if isinstance(v, int | float | str | bool) else str(v)
+        if spec.output_every is not None:
+            o["output.every"] = spec.output_every
+        overrides.append(o)
+        columns.append(c)
+    return Sweep(
+        name=spec.name or Path(source).stem,
+        source=source,
+        base=base,
+        overrides=tuple(overrides),
+        columns=tuple(columns),
+        seed=seed,
+        chunk_size=bounded_chunk(base, spec.chunk_size, spec.output_every),
+        mode=spec.mode,
+        parameter_names=tuple(columns[0]) if columns else (),
+    )
+
+
+#: memory the kernel outputs of one chunk may take [bytes]
+CHUNK_MEMORY_BYTES = 256 * 2**20
+
+
+def bounded_chunk(base: Scenario, chunk_size: int, output_every: int | None) -> int:
+    """The chunk size, lowered so that one chunk's recorded outputs stay within
+    CHUNK_MEMORY_BYTES (11 arrays of (R, 4) or (R, 12) float64 per run)."""
+    every = output_every or base.record_every
+    n_rows = base.n_steps // every + 1
+    per_run = n_rows * (NC + 6 * 4) * 8 + n_rows * 4
+    return max(1, min(chunk_size, CHUNK_MEMORY_BYTES // per_run))
+
+
+def load_sweep(path: str | Path) -> Sweep:
+    """Read and validate a sweep TOML file (the scenario path is relative to it)."""
+    p = Path(path)
+    spec = validate(SweepFile, read_toml(p), str(p))
+    return build_sweep(spec, str(p), p.parent)

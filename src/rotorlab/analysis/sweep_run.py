@@ -1,0 +1,260 @@
+"""Parameter sweeps, flown: every run through the batch kernel, reduced to metrics, into one table.
+
+Every run of a :class:`~rotorlab.analysis.sweep.Sweep` is flown through the batch kernel
+(rotorlab.batch), reduced to metrics, and collected into one table: parameters, then
+metrics, one row per run. Runs that fail are recorded with their status; they never stop
+the sweep. Chunks of runs can be sent to a Dask cluster; the table is the same as a local
+run's.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..batch import fly_groups
+from ..errors import InputError
+from ..output.result import STATE_NAMES, Result
+from ..scenario.build import Scenario
+from ..scenario.variants import variant
+from ..sim.pack import result_from_outputs
+from .metrics import channel_metrics, max_tilt_rad
+from .sweep import Sweep
+
+# --------------------------------------------------------------------------- metrics
+
+
+#: a touch-down faster than this [m/s] after having flown counts as a crash
+CRASH_SPEED_M_S = 0.5
+
+
+def crashed(result: Result) -> bool:
+    """Did the vehicle hit the ground? Only scenarios with ``ground = true`` have one.
+
+    A crash is coming back down to z = 0, after having flown above 5 cm, with a downward
+    world speed above CRASH_SPEED_M_S in the output row before the touch.
+    """
+    z = result.state[:, 2]
+    if not result.scenario.ground or len(z) < 2:
+        return False
+    above = np.nonzero(z > 0.05)[0]
+    if len(above) == 0:
+        return False
+    touches = above[0] + np.nonzero(z[above[0] :] <= 0.0)[0]
+    if len(touches) == 0:
+        return False
+    vz = result.velocity_w[:, 2]
+    return bool(np.any(vz[touches - 1] < -CRASH_SPEED_M_S))
+
+
+def run_metrics(result: Result) -> dict[str, Any]:
+    """One row of sweep metrics for one run."""
+    status = result.status
+    if status == "ok" and crashed(result):
+        status = "crashed"
+    row: dict[str, Any] = {
+        "status": status,
+        "t_end_s": float(result.t[-1]) if len(result.t) else 0.0,
+        "max_tilt_deg": math.degrees(max_tilt_rad(result)),
+        "saturation_time_s": result.saturation_time_s,
+    }
+    pos_err = []
+    settle = []  # channels with a step to settle (a flat command at its start value has none)
+    for name, m in channel_metrics(result).items():
+        if m is not None:
+            settle.append(m.settling_time_s)
+        for k, v in (
+            ("settling_s", m.settling_time_s if m else math.nan),
+            ("overshoot_pct", m.overshoot_pct if m else math.nan),
+            ("rise_s", m.rise_time_s if m else math.nan),
+            ("steady_state_error", m.steady_state_error if m else math.nan),
+        ):
+            row[f"{name}_{k}"] = v
+        if name in ("x", "y", "z") and len(result.t):
+            pos_err.append(result.commands[name][-1] - result.state[-1, STATE_NAMES.index(name)])
+    row["final_position_error_m"] = float(np.linalg.norm(pos_err)) if pos_err else math.nan
+    row["settled"] = bool(status == "ok" and settle and all(np.isfinite(settle)))
+    return row
+
+
+# --------------------------------------------------------------------------- running
+
+
+def run_chunk(base: Scenario, overrides: Sequence[Mapping[str, Any]], keep: bool = False):
+    """Fly one chunk of runs; returns (metric rows, trajectories or None).
+
+    Runs whose overrides are invalid are recorded with status 'invalid' and the message.
+    Trajectories, when kept: dict of arrays (n, R, ...) with n_rec (n,).
+    """
+    scenarios: list[Scenario | None] = []
+    errors: dict[int, str] = {}
+    for i, o in enumerate(overrides):
+        try:
+            scenarios.append(variant(base, o))
+        except InputError as exc:
+            scenarios.append(None)
+            errors[i] = str(exc)
+    valid = [i for i, s in enumerate(scenarios) if s is not None]
+    rows: list[dict[str, Any] | None] = [None] * len(overrides)
+    results: list[Result | None] = [None] * len(overrides)
+    for idx, out in fly_groups([scenarios[i] for i in valid], max(len(valid), 1)):
+        for j, k in enumerate(idx):
+            i = valid[k]
+            r = out[0] if isinstance(out, list) else result_from_outputs(scenarios[i], out, j)
+            rows[i] = run_metrics(r)
+            if keep:
+                results[i] = r
+    for i, msg in errors.items():
+        rows[i] = {"status": "invalid", "message": msg}
+    traj = _pack_trajectories(results) if keep else None
+    return rows, traj
+
+
+def _pack_trajectories(results: Sequence[Result | None]) -> dict[str, np.ndarray]:
+    n_rows = max((len(r.t) for r in results if r is not None), default=0)
+    n = len(results)
+    state = np.full((n, n_rows, 12), np.nan)
+    rotor = np.full((n, n_rows, 4), np.nan)
+    n_rec = np.zeros(n, dtype=np.int64)
+    t = np.full((n, n_rows), np.nan)
+    for i, r in enumerate(results):
+        if r is None:
+            continue
+        k = len(r.t)
+        state[i, :k] = r.state
+        rotor[i, :k] = r.rotor_speed
+        n_rec[i] = k
+        t[i, :k] = r.t
+    return {"t": t, "state": state, "rotor_speed": rotor, "n_rec": n_rec}
+
+
+def iter_chunks(sweep: Sweep) -> Iterator[tuple[int, list[dict[str, Any]]]]:
+    """(start index, overrides) per chunk of the sweep."""
+    o = list(sweep.overrides)
+    for start in range(0, len(o), sweep.chunk_size):
+        yield start, o[start : start + sweep.chunk_size]
+
+
+def connect(scheduler: str):
+    """A Dask client of the scheduler at ``scheduler`` (tcp://HOST:PORT); InputError if none."""
+    from dask.distributed import Client
+    from distributed.comm.addressing import parse_address, parse_host_port
+    from distributed.comm.registry import backends
+
+    try:
+        scheme, loc = parse_address(scheduler)
+        if scheme not in backends:
+            raise ValueError(f"unknown scheme '{scheme}'")
+        if scheme in ("tcp", "tls", "ws", "wss"):
+            parse_host_port(loc)
+    except ValueError as exc:
+        raise InputError(
+            f"--scheduler {scheduler}: not a Dask scheduler address tcp://HOST:PORT ({exc})",
+            key="scheduler",
+            value=scheduler,
+        ) from None
+    try:
+        return Client(scheduler, timeout="10s")
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise InputError(
+            f"--scheduler {scheduler}: cannot reach a Dask scheduler there ({exc})",
+            key="scheduler",
+            value=scheduler,
+        ) from None
+
+
+def run_sweep(
+    sweep: Sweep,
+    *,
+    keep_dir: Path | None = None,
+    scheduler: Any = None,
+    progress: Callable[[int], None] | None = None,
+) -> list[dict[str, Any]]:
+    """Fly every run of the sweep; one row per run: parameters, then metrics.
+
+    keep_dir: write each chunk's trajectories to ``keep_dir/chunk_NNNNN.npz``.
+    scheduler: a Dask scheduler address (tcp://HOST:PORT); None runs in this process.
+    progress: called with the number of runs finished after each chunk.
+    """
+    keep = keep_dir is not None
+    if keep:
+        keep_dir.mkdir(parents=True, exist_ok=True)
+    rows: list[dict[str, Any] | None] = [None] * len(sweep.overrides)
+
+    def collect(start: int, chunk_rows, traj) -> None:
+        for j, r in enumerate(chunk_rows):
+            rows[start + j] = {"run": start + j, **sweep.columns[start + j], **r}
+        if traj is not None:
+            np.savez_compressed(
+                keep_dir / f"chunk_{start // sweep.chunk_size:05d}.npz",
+                run=np.arange(start, start + len(chunk_rows)), **traj,
+            )  # fmt: skip
+        if progress:
+            progress(len(chunk_rows))
+
+    if scheduler is None:
+        for start, chunk in iter_chunks(sweep):
+            collect(start, *run_chunk(sweep.base, chunk, keep))
+    else:
+        from dask.distributed import as_completed
+
+        own = isinstance(scheduler, str)
+        client = connect(scheduler) if own else scheduler  # an address, or a connected Client
+        try:
+            base_future = client.scatter(sweep.base, broadcast=True)
+            futures = {
+                client.submit(run_chunk, base_future, chunk, keep, pure=False): start
+                for start, chunk in iter_chunks(sweep)
+            }
+            for fut in as_completed(futures):
+                collect(futures[fut], *fut.result())
+        finally:
+            if own:
+                client.close()
+    return rows  # type: ignore[return-value]
+
+
+def summarize(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
+    """Counts per status and the share of runs that settled."""
+    statuses: dict[str, int] = {}
+    for r in rows:
+        statuses[r["status"]] = statuses.get(r["status"], 0) + 1
+    settled = sum(1 for r in rows if r.get("settled"))
+    return {"runs": len(rows), "statuses": statuses, "settled": settled,
+            "settled_share": settled / len(rows) if rows else math.nan}  # fmt: skip
+
+
+def write_tables(rows: Sequence[Mapping[str, Any]], out_dir: Path, seed: int | None) -> list[Path]:
+    """runs.parquet and runs.csv (parameters then metrics), with the seed recorded."""
+    import pyarrow as pa
+    import pyarrow.csv as pacsv
+    import pyarrow.parquet as pq
+
+    names: list[str] = []
+    for r in rows:
+        for k in r:
+            if k not in names:
+                names.append(k)
+    cols = {k: [r.get(k) for r in rows] for k in names}
+    cols["seed"] = [seed] * len(rows)
+    table = pa.table(cols)
+    table = table.replace_schema_metadata({"seed": str(seed)})
+    out_dir.mkdir(parents=True, exist_ok=True)
+    pq.write_table(table, out_dir / "runs.parquet")
+    pacsv.write_csv(table, out_dir / "runs.csv")
+    return [out_dir / "runs.parquet", out_dir / "runs.csv"]
+
+
+def metric_names(rows: Sequence[Mapping[str, Any]], sweep: Sweep) -> list[str]:
+    """Numeric metric columns present in the rows."""
+    skip = {"run", "status", "message", "settled", *sweep.parameter_names}
+    names: list[str] = []
+    for r in rows:
+        for k, v in r.items():
+            if k not in skip and k not in names and isinstance(v, int | float) and not isinstance(v, bool):
+                names.append(k)
+    return names

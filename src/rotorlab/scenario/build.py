@@ -1,0 +1,335 @@
+"""Scenario files (TOML) into a validated, frozen :class:`Scenario`.
+
+A scenario names the vehicle (preset or path), the model, the integrator and its step,
+the duration, the initial conditions (the Quad-Sim fields; degrees and RPM allowed
+where the key names the unit), the controller and its gains, the command signals per
+channel, an optional position path or trajectory, wind and disturbances. The file's
+schema is :mod:`rotorlab.scenario.schema`, the gain row :mod:`rotorlab.scenario.gains`;
+everything is SI inside.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pydantic import ValidationError
+
+from .. import units
+from ..config import read_toml, validate, validation_to_input_error
+from ..control.registry import POSITION_CONTROLLERS, controller_entry
+from ..errors import InputError, key_error
+from ..vehicle import Vehicle
+from ..vehicle.build import PRESETS, load_vehicle, parse_vehicle
+from .gains import gain_row
+from .schema import CHANNELS, AdaptiveSpec, DisturbanceSpec, ScenarioFile, command_set
+from .signals import Constant, Signal, Table, parse_signal
+
+_KEY = re.compile(r"^([A-Za-z]+[0-9]?)_(.+)$")
+
+
+@dataclass(frozen=True, eq=False)
+class Scenario:
+    """A validated scenario, SI throughout.
+
+    x0 (12,) canonical initial state; rotor0_rad_s (4,); gains (NG,) (layout.G_*);
+    commands: the four reference signals of ``command_names`` in SI units;
+    disturbance: nine signals (world force N, body force N, body torque N m).
+    """
+
+    name: str
+    source: str
+    vehicle: Vehicle
+    model: str
+    drag: bool
+    gyroscopic: bool
+    ground: bool
+    integrator: str
+    adaptive: AdaptiveSpec
+    dt_s: float
+    duration_s: float
+    x0: np.ndarray
+    rotor0_rad_s: np.ndarray
+    controller: str
+    actuation: str
+    ctrl_every: int
+    gains: np.ndarray
+    command_set: str
+    commands: tuple[Signal, ...]
+    commanded: tuple[bool, ...]
+    disturbance: tuple[Signal | None, ...]
+    record_every: int = 1
+    description: str = ""
+    desaturation: str = "clip"
+    trajectory: Any = None  # rotorlab.scenario.trajectory spec: position, velocity, acceleration, yaw
+    wind: Any = None  # rotorlab.scenario.wind spec: wind velocity in world axes
+    raw: dict[str, Any] | None = None  # the parsed file, for per-run overrides (rotorlab.batch)
+    base_dir: str = "."
+
+    @property
+    def n_steps(self) -> int:
+        return int(round(self.duration_s / self.dt_s))
+
+    @property
+    def command_names(self) -> tuple[str, ...]:
+        return tuple(c[0] for c in CHANNELS[self.command_set])
+
+    @property
+    def control_period_s(self) -> float:
+        return self.ctrl_every * self.dt_s
+
+    def replace(self, **changes: Any) -> Scenario:
+        """A copy with some fields changed (used by compare-models and tests)."""
+        from dataclasses import replace
+
+        return replace(self, **changes)
+
+
+def _trajectory(spec: ScenarioFile, cset: str, file: str) -> Any:
+    if spec.trajectory is None:
+        return None
+    if cset != "position":
+        raise key_error(
+            file, "trajectory", "{...}",
+            "a trajectory only with a position controller (" + ", ".join(POSITION_CONTROLLERS) + ")",
+        )  # fmt: skip
+    if spec.path is not None:
+        raise key_error(file, "trajectory", "{...}", "either a [path] or a [trajectory], not both")
+    from .trajectory import parse_trajectory
+
+    try:
+        return parse_trajectory(spec.trajectory)
+    except ValidationError as exc:
+        raise validation_to_input_error(exc, file, "trajectory") from None
+
+
+def _wind(spec: ScenarioFile, file: str) -> Any:
+    if spec.wind is None:
+        return None
+    from .wind import parse_wind
+
+    try:
+        return parse_wind(spec.wind)
+    except ValidationError as exc:
+        raise validation_to_input_error(exc, file, "wind") from None
+
+
+def _command_signals(
+    spec: ScenarioFile, cset: str, vehicle: Vehicle, x0: np.ndarray, file: str, trajectory: Any = None
+) -> tuple[tuple[Signal, ...], tuple[bool, ...]]:
+    channels = CHANNELS[cset]
+    names = [c[0] for c in channels]
+    signals: list[Signal | None] = [None] * 4
+    given: dict[int, tuple[str, Any]] = {}  # channel -> (key, value) as the file wrote them
+    for key, raw in spec.commands.items():
+        m = _KEY.match(key)
+        name, unit = (m.group(1), m.group(2)) if m else (key, "")
+        if name not in names:
+            raise key_error(
+                file, f"commands.{key}", raw,
+                f"a command of the {cset} channels: "
+                + ", ".join(f"{n}_{next(iter(c[2]))}" for n, c in zip(names, channels, strict=True)),
+            )  # fmt: skip
+        idx = names.index(name)
+        factors = channels[idx][2]
+        if unit not in factors:
+            raise key_error(
+                file, f"commands.{key}", raw,
+                f"a unit suffix for {name}: one of " + ", ".join(f"_{u}" for u in factors),
+            )  # fmt: skip
+        if signals[idx] is not None:
+            raise key_error(file, f"commands.{key}", raw, f"one command for channel {name}")
+        if raw == "hover":
+            if cset == "speed":
+                raw = vehicle.hover_speed_rad_s / factors[unit]
+            elif cset == "throttle" and vehicle.has_throttle_map:
+                raw = vehicle.hover_throttle_pct
+            else:
+                raise key_error(file, f"commands.{key}", raw, "a number or signal table")
+        try:
+            sig = parse_signal(raw)
+        except ValidationError as exc:
+            raise validation_to_input_error(exc, file, f"commands.{key}", data=raw) from None
+        signals[idx] = sig.scaled(factors[unit])
+        given[idx] = (key, spec.commands[key])
+    commanded = [s is not None for s in signals]
+    if trajectory is not None:
+        for idx in range(4):
+            if signals[idx] is not None:
+                key, raw = given[idx]
+                raise key_error(file, f"commands.{key}", raw, "either a trajectory or a command, not both")
+            # placeholders: the trajectory itself fills these channels (rotorlab.sim.pack.prepare)
+            signals[idx] = Constant(value=0.0)
+            commanded[idx] = True
+    if spec.path is not None:
+        if cset != "position":
+            expected = "a position controller (" + ", ".join(POSITION_CONTROLLERS) + ") with a [path]"
+            raise InputError(
+                f"{file}: key 'path': given with controller.type = {spec.controller.type!r}, "
+                f"expected {expected}",
+                file=file, key="path", value=spec.controller.type, expected=expected,
+            )  # fmt: skip
+        pts = spec.path.points
+        columns = {
+            0: [p.x_m for p in pts],
+            1: [p.y_m for p in pts],
+            2: [units.deg_to_rad(p.psi_deg) for p in pts],
+            3: [p.z_m for p in pts],
+        }
+        for idx, vals in columns.items():
+            if signals[idx] is not None:
+                key, raw = given[idx]
+                raise key_error(file, f"commands.{key}", raw, "either a path or a command, not both")
+            signals[idx] = Table(
+                points=[(p.t_s, v) for p, v in zip(pts, vals, strict=True)],
+                interpolation=spec.path.interpolation,
+            )
+            commanded[idx] = True
+    # unset channels hold the initial condition (closed loops) or are zero (open loop)
+    hold = {"attitude": (x0[3], x0[4], x0[5], x0[2]), "position": (x0[0], x0[1], x0[5], x0[2])}
+    for idx in range(4):
+        if signals[idx] is None:
+            value = hold[cset][idx] if cset in hold else 0.0
+            signals[idx] = Constant(value=float(value))
+    return tuple(signals), tuple(commanded)
+
+
+def _disturbances(spec: DisturbanceSpec, file: str) -> tuple[Signal | None, ...]:
+    out: list[Signal | None] = [None] * 9
+    force_base = 0 if spec.force_frame == "world" else 3
+    for j, key in enumerate(("fx_N", "fy_N", "fz_N", "tx_N_m", "ty_N_m", "tz_N_m")):
+        raw = getattr(spec, key)
+        if raw is None:
+            continue
+        try:
+            sig = parse_signal(raw)
+        except ValidationError as exc:
+            raise validation_to_input_error(exc, file, f"disturbance.{key}", data=raw) from None
+        out[(force_base + j) if j < 3 else (6 + j - 3)] = sig
+    return tuple(out)
+
+
+def parse_scenario(data: dict[str, Any], source: str, base_dir: Path | None = None) -> Scenario:
+    """A Scenario from an already-parsed TOML table; errors name ``source`` and the key."""
+    spec = validate(ScenarioFile, data, source)
+    base_dir = base_dir if base_dir is not None else Path(source).parent
+    if isinstance(spec.vehicle, dict):
+        vehicle = parse_vehicle(spec.vehicle, source, prefix="vehicle")
+    else:
+        vpath = Path(spec.vehicle)
+        if spec.vehicle not in PRESETS and not vpath.is_absolute():
+            vpath = base_dir / vpath
+        if spec.vehicle not in PRESETS and not vpath.is_file():
+            raise key_error(
+                source, "vehicle", spec.vehicle,
+                f"a preset ({', '.join(PRESETS)}) or an existing vehicle file",
+            )  # fmt: skip
+        vehicle = load_vehicle(spec.vehicle if spec.vehicle in PRESETS else vpath)
+
+    ctrl = spec.controller
+    entry = controller_entry(ctrl.type)
+    actuation = entry.actuation or ctrl.actuation or "throttle"
+    if actuation == "throttle" and not vehicle.has_throttle_map:
+        if ctrl.type != "none":
+            raise key_error(
+                source, "controller.type", ctrl.type,
+                f"a controller that does not output % throttle: vehicle '{vehicle.name}' has no "
+                "throttle-to-RPM fit",
+            )  # fmt: skip
+        raise key_error(
+            source, "controller.actuation", actuation if ctrl.actuation else "throttle (the default)",
+            f"'speed' or 'wrench': vehicle '{vehicle.name}' has no throttle-to-RPM fit",
+        )  # fmt: skip
+
+    n_steps = spec.duration_s / spec.dt_s
+    if n_steps < 1:
+        raise key_error(source, "duration_s", spec.duration_s, f"at least one step of dt_s = {spec.dt_s}")
+    if abs(round(n_steps) * spec.dt_s - spec.duration_s) > 1e-9 * spec.duration_s:
+        raise key_error(
+            source, "duration_s", spec.duration_s,
+            f"a whole number of steps dt_s = {spec.dt_s:g} s (the run would end at "
+            f"{round(n_steps) * spec.dt_s:g} s)",
+        )  # fmt: skip
+    ctrl_every = 1
+    if ctrl.rate_hz is not None:
+        period = 1.0 / ctrl.rate_hz
+        if period < spec.dt_s * (1 - 1e-9):
+            raise key_error(
+                source, "controller.rate_hz", ctrl.rate_hz,
+                f"a control period (1/rate_hz = {period:g} s) no shorter than dt_s = {spec.dt_s:g} s",
+            )  # fmt: skip
+        ctrl_every = int(round(period / spec.dt_s))
+        if abs(ctrl_every * spec.dt_s - period) > 1e-9 * period:
+            raise key_error(
+                source, "controller.rate_hz", ctrl.rate_hz,
+                f"a control period that is a whole number of steps dt_s = {spec.dt_s:g} s",
+            )  # fmt: skip
+
+    ini = spec.initial
+    x0 = np.array(
+        [
+            ini.x_m, ini.y_m, ini.z_m,
+            ini.angle("phi"), ini.angle("theta"), ini.angle("psi"),
+            ini.u_m_s, ini.v_m_s, ini.w_m_s,
+            ini.rate("p"), ini.rate("q"), ini.rate("r"),
+        ],
+        dtype=float,
+    )  # fmt: skip
+    if (abs(math.cos(x0[4])) < 1e-2 or abs(x0[4]) > math.pi / 2) and spec.model != "quaternion":
+        key = "initial.theta_rad" if ini.theta_rad is not None else "initial.theta_deg"
+        raise key_error(
+            source, key, ini.theta_rad if ini.theta_rad is not None else ini.theta_deg,
+            "a pitch angle away from +-90 deg (Euler singularity); use model = 'quaternion'",
+        )  # fmt: skip
+    if ini.rotor_speed_rpm is not None:
+        rotor0 = units.rpm_to_rad_s(np.array(ini.rotor_speed_rpm, dtype=float))
+    elif ini.rotor_speed_rad_s is not None:
+        rotor0 = np.array(ini.rotor_speed_rad_s, dtype=float)
+    elif ini.rotor_speed == "off":
+        rotor0 = np.zeros(4)
+    else:
+        rotor0 = np.full(4, vehicle.hover_speed_rad_s)
+
+    cset = command_set(ctrl.type, actuation)
+    trajectory = _trajectory(spec, cset, source)
+    commands, commanded = _command_signals(spec, cset, vehicle, x0, source, trajectory)
+    return Scenario(
+        name=spec.name or Path(source).stem,
+        source=source,
+        vehicle=vehicle,
+        model=spec.model,
+        drag=spec.drag,
+        gyroscopic=spec.gyroscopic,
+        ground=spec.ground,
+        integrator=spec.integrator,
+        adaptive=spec.adaptive,
+        dt_s=spec.dt_s,
+        duration_s=spec.duration_s,
+        x0=x0,
+        rotor0_rad_s=rotor0,
+        controller=ctrl.type,
+        actuation=actuation,
+        ctrl_every=ctrl_every,
+        gains=gain_row(ctrl, vehicle, source, spec.model),
+        command_set=cset,
+        commands=commands,
+        commanded=commanded,
+        disturbance=_disturbances(spec.disturbance, source),
+        record_every=spec.output.every,
+        description=spec.description,
+        desaturation=ctrl.desaturation or entry.desaturation,
+        trajectory=trajectory,
+        wind=_wind(spec, source),
+        raw=data,
+        base_dir=str(base_dir),
+    )
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and validate a scenario TOML file (vehicle paths relative to the file)."""
+    p = Path(path)
+    return parse_scenario(read_toml(p), str(p), p.parent)

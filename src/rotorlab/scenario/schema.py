@@ -1,0 +1,294 @@
+"""The scenario file's schema: its reference channels and the pydantic model of every table.
+
+Validation only (:mod:`rotorlab.scenario.build` turns a validated file into a Scenario).
+Units sit in the key names (``phi_deg``, ``z_m``, ``omega1_rpm``); :data:`CHANNELS` lists
+the four reference channels of each command set with the key units they accept.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Literal
+
+from pydantic import Field, field_validator, model_validator
+
+from .. import units
+from ..config import StrictModel
+from ..control.registry import CONTROLLER_NAMES, controller_entry
+from ..dynamics.registry import MODEL_NAMES
+
+# ----------------------------------------------------------------- channels and units
+
+_ANGLE = {"deg": units.DEG_TO_RAD, "rad": 1.0}
+_LENGTH = {"m": 1.0, "ft": units.FT_TO_M}
+
+#: the four reference channels of each command set: (name, SI unit, {key unit: factor})
+CHANNELS: dict[str, tuple[tuple[str, str, dict[str, float]], ...]] = {
+    "attitude": (
+        ("phi", "rad", _ANGLE),
+        ("theta", "rad", _ANGLE),
+        ("psi", "rad", _ANGLE),
+        ("z", "m", _LENGTH),
+    ),
+    "position": (
+        ("x", "m", _LENGTH),
+        ("y", "m", _LENGTH),
+        ("psi", "rad", _ANGLE),
+        ("z", "m", _LENGTH),
+    ),
+    "throttle": tuple((f"throttle{i}", "pct", {"pct": 1.0}) for i in range(1, 5)),
+    "speed": tuple(
+        (f"omega{i}", "rad_s", {"rad_s": 1.0, "rpm": units.RPM_TO_RAD_S}) for i in range(1, 5)
+    ),
+    "wrench": (
+        ("U1", "N", {"N": 1.0}),
+        ("U2", "N_m", {"N_m": 1.0}),
+        ("U3", "N_m", {"N_m": 1.0}),
+        ("U4", "N_m", {"N_m": 1.0}),
+    ),
+}
+
+
+def command_set(controller: str, actuation: str) -> str:
+    """Which CHANNELS entry the commands of a controller / actuation use (the registry's
+    command set; the open loop's commands are those of its actuation)."""
+    return controller_entry(controller).command_set or actuation
+
+
+# ----------------------------------------------------------------- schema
+
+
+class LoopGains(StrictModel):
+    """Gains of one loop; a gain left out takes the controller's default (Quad-Sim: the
+    kit's; canal-pd: ki 0, integrator limit 1, and kp, kd required)."""
+
+    kp: float | None = Field(default=None, ge=0)
+    ki: float | None = Field(default=None, ge=0)
+    kd: float | None = Field(default=None, ge=0)
+    integrator_limit: float | None = Field(default=None, ge=0)
+
+
+class PositionGains(StrictModel):
+    kp: float = Field(default=0.32, ge=0)
+    kd: float = Field(default=0.1, ge=0)
+    tilt_limit_deg: float = Field(default=12.0, gt=0, lt=90)
+
+
+#: a gain per axis, or one number for all three
+Vec3 = float | tuple[float, float, float]
+
+
+class LqrSpec(StrictModel):
+    """Diagonal LQR weights: q of [x y z phi theta psi vx vy vz p q r], r of U1..U4."""
+
+    q: tuple[float, float, float, float, float, float, float, float, float, float, float, float] | None = None
+    r: tuple[float, float, float, float] | None = None
+
+    @field_validator("q", "r")
+    @classmethod
+    def _positive(cls, v):
+        if v is not None and not all(math.isfinite(x) and x > 0 for x in v):
+            raise ValueError("positive finite weights")
+        return v
+
+
+class Se3Spec(StrictModel):
+    """Gains of the geometric controller; per axis or one number. Defaults scale with the
+    vehicle: kx = 6 m, kv = 4 m [N/m, N s/m], kR = 60 J_ii, kW = 12 J_ii."""
+
+    kx: Vec3 | None = None
+    kv: Vec3 | None = None
+    kR: Vec3 | None = None
+    kW: Vec3 | None = None
+
+
+class CascadeSpec(StrictModel):
+    position_kp_xy: float = Field(default=1.0, gt=0)
+    position_kp_z: float = Field(default=1.5, gt=0)
+    velocity_kp_xy: float = Field(default=3.0, gt=0)
+    velocity_ki_xy: float = Field(default=0.5, ge=0)
+    velocity_kp_z: float = Field(default=4.0, gt=0)
+    velocity_ki_z: float = Field(default=1.0, ge=0)
+    max_speed_xy_m_s: float = Field(default=3.0, gt=0)
+    max_speed_z_m_s: float = Field(default=2.0, gt=0)
+    max_accel_xy_m_s2: float = Field(default=5.0, gt=0)
+    max_tilt_deg: float = Field(default=30.0, gt=0, lt=90)
+    attitude_kp: tuple[float, float, float] = (6.0, 6.0, 3.0)
+    rate_kp: tuple[float, float, float] = (20.0, 20.0, 10.0)
+    max_rate_deg_s: tuple[float, float, float] = (200.0, 200.0, 100.0)
+
+
+class ControllerSpec(StrictModel):
+    type: Literal[CONTROLLER_NAMES] = "none"  # the registry (rotorlab.control.registry)
+    actuation: Literal["throttle", "speed", "wrench"] | None = None
+    rate_hz: float | None = Field(default=None, gt=0)
+    hover: float | Literal["auto"] = "auto"
+    # None: attitude priority for the wrench-output position controllers, clipping otherwise
+    desaturation: Literal["clip", "attitude-priority"] | None = None
+    roll: LoopGains | None = None
+    pitch: LoopGains | None = None
+    yaw: LoopGains | None = None
+    altitude: LoopGains | None = None
+    position: PositionGains | None = None
+    lqr: LqrSpec | None = None
+    se3: Se3Spec | None = None
+    cascade: CascadeSpec | None = None
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        if self.type != "none" and self.actuation is not None:
+            raise ValueError(
+                f"no 'actuation' with controller '{self.type}' (it drives the motors itself)"
+            )
+        if self.type == "canal-pd":
+            missing = [k for k in ("roll", "pitch", "yaw", "altitude") if getattr(self, k) is None]
+            if missing:
+                raise ValueError(
+                    "gains for every loop of canal-pd (the paper gives none): missing "
+                    + ", ".join(missing)
+                )
+        if self.position is not None and self.type != "quadsim-position":
+            raise ValueError("[controller.position] only with type = 'quadsim-position'")
+        for name in ("lqr", "se3", "cascade"):
+            if getattr(self, name) is not None and self.type != name:
+                raise ValueError(f"[controller.{name}] only with type = '{name}'")
+        return self
+
+
+class AdaptiveSpec(StrictModel):
+    method: Literal["RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA"] = "DOP853"
+    rtol: float = Field(default=1e-9, gt=0, lt=1)
+    atol: float = Field(default=1e-11, gt=0)
+
+
+class InitialSpec(StrictModel):
+    x_m: float = 0.0
+    y_m: float = 0.0
+    z_m: float = 0.0
+    phi_deg: float | None = None
+    phi_rad: float | None = None
+    theta_deg: float | None = None
+    theta_rad: float | None = None
+    psi_deg: float | None = None
+    psi_rad: float | None = None
+    u_m_s: float = 0.0
+    v_m_s: float = 0.0
+    w_m_s: float = 0.0
+    p_deg_s: float | None = None
+    p_rad_s: float | None = None
+    q_deg_s: float | None = None
+    q_rad_s: float | None = None
+    r_deg_s: float | None = None
+    r_rad_s: float | None = None
+    rotor_speed: Literal["hover", "off"] | None = None
+    rotor_speed_rpm: tuple[float, float, float, float] | None = None
+    rotor_speed_rad_s: tuple[float, float, float, float] | None = None
+
+    @model_validator(mode="after")
+    def _one_unit(self):
+        for name in ("phi", "theta", "psi"):
+            if getattr(self, f"{name}_deg") is not None and getattr(self, f"{name}_rad") is not None:
+                raise ValueError(f"only one of {name}_deg and {name}_rad")
+        for name in ("p", "q", "r"):
+            if (
+                getattr(self, f"{name}_deg_s") is not None
+                and getattr(self, f"{name}_rad_s") is not None
+            ):
+                raise ValueError(f"only one of {name}_deg_s and {name}_rad_s")
+        given = [
+            self.rotor_speed is not None,
+            self.rotor_speed_rpm is not None,
+            self.rotor_speed_rad_s is not None,
+        ]
+        if sum(given) > 1:
+            raise ValueError("only one of rotor_speed, rotor_speed_rpm and rotor_speed_rad_s")
+        for key, val in self:
+            vals = val if isinstance(val, tuple) else (val,)
+            for v in vals:
+                if isinstance(v, float) and not math.isfinite(v):
+                    raise ValueError(f"a finite number for {key}")
+        for key in ("rotor_speed_rpm", "rotor_speed_rad_s"):
+            if any(s < 0 for s in getattr(self, key) or ()):
+                raise ValueError(f"non-negative rotor speeds in {key}")
+        return self
+
+    def angle(self, name: str) -> float:
+        deg = getattr(self, f"{name}_deg")
+        rad = getattr(self, f"{name}_rad")
+        return units.deg_to_rad(deg) if deg is not None else (rad or 0.0)
+
+    def rate(self, name: str) -> float:
+        deg = getattr(self, f"{name}_deg_s")
+        rad = getattr(self, f"{name}_rad_s")
+        return units.deg_to_rad(deg) if deg is not None else (rad or 0.0)
+
+
+class PathPoint(StrictModel):
+    t_s: float = Field(ge=0)
+    x_m: float
+    y_m: float
+    z_m: float
+    psi_deg: float = 0.0
+
+
+class PathSpec(StrictModel):
+    interpolation: Literal["hold", "linear"] = "hold"
+    points: tuple[PathPoint, ...] = Field(min_length=1)
+
+    @field_validator("points")
+    @classmethod
+    def _increasing(cls, pts):
+        times = [p.t_s for p in pts]
+        if any(b <= a for a, b in zip(times, times[1:], strict=False)):
+            raise ValueError("path points with strictly increasing t_s")
+        return pts
+
+
+class DisturbanceSpec(StrictModel):
+    force_frame: Literal["world", "body"] = "world"
+    fx_N: Any = None
+    fy_N: Any = None
+    fz_N: Any = None
+    tx_N_m: Any = None
+    ty_N_m: Any = None
+    tz_N_m: Any = None
+
+
+class OutputSpec(StrictModel):
+    every: int = Field(default=1, ge=1)
+
+
+class ScenarioFile(StrictModel):
+    name: str = ""
+    description: str = ""
+    vehicle: str | dict[str, Any]
+    model: str = "body"
+    drag: bool = False
+    gyroscopic: bool = True
+    ground: bool = False
+    integrator: Literal["rk4", "euler", "adaptive"] = "rk4"
+    adaptive: AdaptiveSpec = AdaptiveSpec()
+    dt_s: float = Field(gt=0)
+    duration_s: float = Field(gt=0)
+    initial: InitialSpec = InitialSpec()
+    controller: ControllerSpec = ControllerSpec()
+    commands: dict[str, Any] = {}
+    path: PathSpec | None = None
+    trajectory: dict[str, Any] | None = None
+    wind: dict[str, Any] | None = None
+    disturbance: DisturbanceSpec = DisturbanceSpec()
+    output: OutputSpec = OutputSpec()
+
+    @field_validator("model")
+    @classmethod
+    def _model(cls, v):
+        if v not in MODEL_NAMES:
+            raise ValueError("one of " + ", ".join(MODEL_NAMES))
+        return v
+
+    @field_validator("dt_s", "duration_s")
+    @classmethod
+    def _finite(cls, v):
+        if not math.isfinite(v):
+            raise ValueError("a finite positive number of seconds")
+        return v

@@ -1,0 +1,145 @@
+"""A scenario into the kernel's arrays and the kernel's outputs back into a Result.
+
+:func:`prepare` samples a scenario's signals and packs its vehicle
+(:func:`rotorlab.params.vehicle_params`), gains, references and disturbances into a
+:class:`Prepared` row; :func:`result_from_outputs` turns one row of the kernel's outputs
+into a :class:`~rotorlab.output.result.Result`. The fixed-step kernel
+(:mod:`rotorlab.sim.simulate`), the adaptive integrator (:mod:`rotorlab.sim.adaptive`),
+batches and the closed-loop analysis all pack and unpack through here.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..dynamics.coordinates import from_canonical
+from ..dynamics.registry import model_entry
+from ..layout import (
+    D_WIND_W,
+    ND,
+    NR,
+    R_ACC,
+    R_ALT,
+    R_VEL,
+    R_X,
+    R_Y,
+    R_YAW,
+    STATUS_DIVERGED,
+    STATUS_NAMES,
+    STATUS_OK,
+    STATUS_SINGULAR,
+)
+from ..output.result import Result
+from ..params import vehicle_params
+from ..scenario.build import Scenario
+from ..scenario.signals import sample_channels
+from .outputs import Outputs
+
+
+@dataclass(frozen=True, eq=False)
+class Prepared:
+    """The kernel's inputs for one scenario: x0 (NX,), params (NP,), gains (NG,),
+    refs (K, NR) at the controller updates, dist (T, ND) per plant step (T = 1: constant)."""
+
+    x0: np.ndarray
+    params: np.ndarray
+    gains: np.ndarray
+    refs: np.ndarray
+    dist: np.ndarray
+
+
+def control_times(scenario: Scenario) -> np.ndarray:
+    """Times [s] of the controller updates, (K,)."""
+    n_ctrl = scenario.n_steps // scenario.ctrl_every + 1
+    return np.arange(n_ctrl) * scenario.control_period_s
+
+
+def reference_channels(scenario: Scenario, t: np.ndarray) -> np.ndarray:
+    """The references (K, NR) at times t: four channels, velocity and acceleration
+    feed-forward (world axes; zero unless a trajectory gives them)."""
+    refs = np.zeros((len(t), NR))
+    if scenario.trajectory is not None:
+        traj = scenario.trajectory.sample(t)
+        refs[:, R_X] = traj.pos_w[:, 0]
+        refs[:, R_Y] = traj.pos_w[:, 1]
+        refs[:, R_YAW] = traj.yaw
+        refs[:, R_ALT] = traj.pos_w[:, 2]
+        refs[:, R_VEL : R_VEL + 3] = traj.vel_w
+        refs[:, R_ACC : R_ACC + 3] = traj.acc_w
+    else:
+        refs[:, :4] = sample_channels(list(scenario.commands), t)
+    return refs
+
+
+def model_state(model: str, c: np.ndarray, rotor_speeds: np.ndarray) -> np.ndarray:
+    """The state row (NX,) of model ``model`` from a canonical state (12,) and rotor
+    speeds (4,) [rad/s] (complex in, complex out)."""
+    e = model_entry(model)
+    return from_canonical(
+        c, rotor_speeds, quaternion=e.quaternion, world_velocity=e.world_velocity, euler_rates=e.euler_rates
+    )
+
+
+def prepare(scenario: Scenario) -> Prepared:
+    """Sample the scenario's signals and pack its parameters for the kernel."""
+    x0 = model_state(scenario.model, scenario.x0, scenario.rotor0_rad_s)
+    params = vehicle_params(
+        scenario.vehicle, drag=scenario.drag, gyroscopic=scenario.gyroscopic, ground=scenario.ground,
+        desaturation=scenario.desaturation,
+    )  # fmt: skip
+    refs = reference_channels(scenario, control_times(scenario))
+    if any(d is not None for d in scenario.disturbance) or scenario.wind is not None:
+        t_steps = np.arange(scenario.n_steps + 1) * scenario.dt_s
+        dist = np.zeros((len(t_steps), ND))
+        dist[:, :D_WIND_W] = sample_channels(list(scenario.disturbance), t_steps)
+        if scenario.wind is not None:
+            dist[:, D_WIND_W : D_WIND_W + 3] = scenario.wind.sample(t_steps)
+    else:
+        dist = np.zeros((1, ND))
+    return Prepared(x0, params, scenario.gains.copy(), refs, dist)
+
+
+def result_from_outputs(scenario: Scenario, out: Outputs, i: int) -> Result:
+    """The Result of row ``i`` of a batch output, truncated where that vehicle stopped."""
+    n = int(out.n_rec[i])
+    t = np.arange(n) * scenario.dt_s * scenario.record_every
+    status = int(out.status[i])
+    message = ""
+    if status != STATUS_OK:
+        t_stop = int(out.stop_step[i]) * scenario.dt_s
+        message = (
+            f"stopped at t = {t_stop:.4g} s: "
+            + {STATUS_DIVERGED: "the state became non-finite (the simulation diverged)",
+               STATUS_SINGULAR: "pitch reached +-90 deg, where the Euler-angle model is singular "
+                                "(use model = 'quaternion')"}[status]
+        )  # fmt: skip
+    names = scenario.command_names
+    # the references as the controller held them (zero-order hold between its updates)
+    steps = np.arange(n) * scenario.record_every
+    refs = reference_channels(scenario, (steps // scenario.ctrl_every) * scenario.control_period_s)
+    # a batch of one hands over its arrays; rows of a larger batch are copied out so
+    # that a Result never keeps the whole batch alive
+    own = out.state.shape[0] > 1
+
+    def take(key: str) -> np.ndarray:
+        view = getattr(out, key)[i, :n]
+        return view.copy() if own else view
+
+    uses_throttle = n > 0 and not np.isnan(out.throttle[i, 0, 0])
+    return Result(
+        scenario=scenario,
+        t=t,
+        state=take("state"),
+        rotor_speed=take("rotor"),
+        rotor_cmd=take("rotor_cmd"),
+        throttle=take("throttle") if uses_throttle else None,
+        request=take("request"),
+        inner_ref=take("att_ref"),
+        wrench=take("wrench"),
+        saturated=out.saturated[i, :n].astype(bool),
+        commands={f"{nm}": refs[:, j] for j, nm in enumerate(names)},
+        status=STATUS_NAMES[status],
+        message=message,
+    )

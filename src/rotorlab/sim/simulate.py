@@ -1,0 +1,71 @@
+"""simulate(): a Scenario through the compiled kernel, into a :class:`~rotorlab.output.result.Result`.
+
+A single run is a batch of one: :func:`rotorlab.sim.pack.prepare` builds the kernel's
+arrays for one scenario and :func:`run_prepared` flies any number of prepared rows
+together. The adaptive integrator is its own path (:mod:`rotorlab.sim.adaptive`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..layout import ND
+from ..output.result import Result
+from ..scenario.build import Scenario
+from .outputs import Outputs, allocate_outputs
+from .pack import Prepared, prepare, result_from_outputs
+
+
+def run_prepared(scenario: Scenario, rows: list[Prepared]) -> Outputs:
+    """Fly prepared rows (all sharing ``scenario``'s model, controller, steps) in one batch.
+
+    Returns the kernel outputs (rotorlab.sim.outputs.Outputs), each (N, R, ...).
+    """
+    from . import threads
+    from .codegen import kernel_module
+
+    n = len(rows)
+    n_steps = scenario.n_steps
+    rec = scenario.record_every
+    n_rows = n_steps // rec + 1
+    refs = _stack_shared([r.refs for r in rows])
+    # a constant disturbance (T = 1) spreads over the steps of a batch that has others
+    n_t = max(r.dist.shape[0] for r in rows)
+    dist = _stack_shared(
+        [r.dist if r.dist.shape[0] == n_t else np.broadcast_to(r.dist, (n_t, ND)) for r in rows]
+    )
+    gains = _stack_shared([r.gains for r in rows])
+    out = allocate_outputs(n, n_rows, n_steps)
+    kernel = kernel_module(scenario.model, scenario.controller, scenario.actuation, scenario.integrator)
+    threads.fly(
+        kernel,
+        np.ascontiguousarray(np.stack([r.x0 for r in rows])),
+        np.ascontiguousarray(np.stack([r.params for r in rows])),
+        gains,
+        refs,
+        dist,
+        float(scenario.dt_s),
+        int(n_steps),
+        int(scenario.ctrl_every),
+        int(rec),
+        out,
+    )
+    return out
+
+
+def _stack_shared(arrays: list[np.ndarray]) -> np.ndarray:
+    """Stack per-row arrays, sharing one copy (leading axis 1) when all rows are equal."""
+    first = arrays[0]
+    if all(a is first or (a.shape == first.shape and np.array_equal(a, first)) for a in arrays):
+        return np.ascontiguousarray(first[None, ...])
+    return np.ascontiguousarray(np.stack(arrays))
+
+
+def simulate(scenario: Scenario) -> Result:
+    """Fly one scenario; a run that stops early returns what it flew, with its status."""
+    if scenario.integrator == "adaptive":
+        from .adaptive import simulate_adaptive
+
+        return simulate_adaptive(scenario)
+    out = run_prepared(scenario, [prepare(scenario)])
+    return result_from_outputs(scenario, out, 0)

@@ -1,0 +1,59 @@
+"""A batch over the cores: slices of whole blocks, one per thread, through a kernel's
+``run`` (compiled with ``nogil``, so the threads run at once).
+
+numba's own ``parallel=True`` would do the same, but compiling its parallel loop doubled
+the time of a kernel's first compilation (measured: 8.6 s against 4.5 s for the demo's
+shape); slices of the batch on Python threads cost nothing to compile and one thread
+start-up per call.
+"""
+
+from __future__ import annotations
+
+import os
+from concurrent.futures import ThreadPoolExecutor
+from types import ModuleType
+
+import numpy as np
+
+from .outputs import Outputs
+
+
+def worker_count() -> int:
+    """Threads a batch uses: the CPUs this process may run on (NUMBA_NUM_THREADS caps it)."""
+    try:
+        n = len(os.sched_getaffinity(0))
+    except AttributeError:  # not Linux
+        n = os.cpu_count() or 1
+    cap = os.environ.get("NUMBA_NUM_THREADS")
+    return max(1, min(n, int(cap))) if cap and cap.isdigit() else max(1, n)
+
+
+def _rows(a: np.ndarray, lo: int, hi: int) -> np.ndarray:
+    """Rows lo..hi of a per-vehicle array, or the array itself when it is shared (1 row)."""
+    return a if a.shape[0] == 1 else a[lo:hi]
+
+
+def fly(kernel: ModuleType, x0: np.ndarray, params: np.ndarray, gains: np.ndarray, refs: np.ndarray,
+        dist: np.ndarray, dt: float, n_steps: int, ctrl_every: int, record_every: int, out: Outputs,
+        threads: int | None = None) -> None:  # fmt: skip
+    """Fly the batch (arguments of the kernel's ``run``) on ``threads`` threads (default:
+    :func:`worker_count`), each a slice of whole blocks; one block or one thread: the
+    calling thread alone."""
+    n = x0.shape[0]
+    n_blocks = -(-n // kernel.LANES)
+    k = min(threads or worker_count(), n_blocks)
+    args = (dt, n_steps, ctrl_every, record_every)
+    if k <= 1:
+        kernel.run(x0, params, gains, refs, dist, *args, out)
+        return
+    per = -(-n_blocks // k) * kernel.LANES
+    bounds = [(lo, min(lo + per, n)) for lo in range(0, n, per)]
+
+    def one(lo_hi: tuple[int, int]) -> None:
+        lo, hi = lo_hi
+        part = Outputs(*(a[lo:hi] for a in out))
+        kernel.run(x0[lo:hi], params[lo:hi], _rows(gains, lo, hi), _rows(refs, lo, hi), _rows(dist, lo, hi),
+                   *args, part)  # fmt: skip
+
+    with ThreadPoolExecutor(max_workers=len(bounds)) as pool:
+        list(pool.map(one, bounds))

@@ -1,0 +1,117 @@
+"""The vehicle: :class:`Vehicle`, a quadrotor's parameters as typed SI data, and its facts.
+
+A Vehicle is built from a vehicle file by :mod:`rotorlab.vehicle.build` (the file's
+schema is :mod:`rotorlab.vehicle.schema`); the mixer comes from rotor geometry
+(:mod:`rotorlab.vehicle.mixer`), the inertia may come from components
+(:mod:`rotorlab.vehicle.inertia`). Everything inside is SI; RPM, degrees and % exist only
+in the file and in printed facts. The kernel's parameter row of a vehicle is
+:func:`rotorlab.params.vehicle_params`: a Vehicle knows no array offsets.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .mixer import allocation_matrix, inverse_allocation, throttle_mixer
+
+if TYPE_CHECKING:
+    from .inertia import InertiaReport
+
+
+def readonly_array(a) -> np.ndarray:
+    """A read-only float64 copy of ``a`` (the arrays of a Vehicle)."""
+    arr = np.array(a, dtype=float)
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
+class Vehicle:
+    """A quadrotor's parameters, SI throughout. Arrays are read-only.
+
+    inertia_kg_m2 (3, 3); rotor_positions_b (4, 3) [m]; rotor_spin (4,) +1 CCW seen
+    from above; thrust_coeff N/(rad/s)^2; torque_coeff N m/(rad/s)^2; motor speeds
+    rad/s; throttle_slope rad/s per %, throttle_offset rad/s; drag (6,) k1..k6.
+    """
+
+    name: str
+    mass_kg: float
+    gravity_m_s2: float
+    inertia_kg_m2: np.ndarray
+    rotor_positions_b: np.ndarray
+    rotor_spin: np.ndarray
+    thrust_coeff: float
+    torque_coeff: float
+    rotor_inertia_kg_m2: float
+    motor_time_constant_s: float
+    min_speed_rad_s: float
+    max_speed_rad_s: float
+    throttle_slope: float | None = None
+    throttle_offset: float | None = None
+    cutoff_throttle_pct: float = 0.0
+    drag: np.ndarray = field(default_factory=lambda: readonly_array(np.zeros(6)))
+    layout: str = "custom"
+    description: str = ""
+    assumptions: tuple[str, ...] = ()
+    inertia_components: InertiaReport | None = None
+    source: str = ""
+
+    # -- derived facts ------------------------------------------------------------
+    @property
+    def arm_length_m(self) -> float:
+        """Mean horizontal distance of the rotors from the centre of mass [m]."""
+        return float(np.mean(np.hypot(self.rotor_positions_b[:, 0], self.rotor_positions_b[:, 1])))
+
+    @property
+    def mixer(self) -> np.ndarray:
+        """Allocation matrix A (4, 4): [Omega_i^2] to [U1 N, U2..U4 N m]."""
+        return allocation_matrix(
+            self.rotor_positions_b, self.rotor_spin, self.thrust_coeff, self.torque_coeff
+        )
+
+    @property
+    def mixer_inverse(self) -> np.ndarray:
+        """A^-1 (4, 4)."""
+        return inverse_allocation(self.mixer)
+
+    @property
+    def throttle_mixer(self) -> np.ndarray:
+        """The % throttle mixer (4, 4): [mc_i] = M [Z, phi, theta, psi]."""
+        return throttle_mixer(self.mixer)
+
+    @property
+    def weight_n(self) -> float:
+        return self.mass_kg * self.gravity_m_s2
+
+    @property
+    def hover_speed_rad_s(self) -> float:
+        """Omega_0 = sqrt(M g / (4 C_T)) (Canal eq 17-19)."""
+        return math.sqrt(self.weight_n / (self.mixer[0].sum()))
+
+    @property
+    def has_throttle_map(self) -> bool:
+        return self.throttle_slope is not None
+
+    def throttle_for_speed(self, omega_rad_s: float) -> float:
+        """% throttle whose steady speed is omega (inverse of Okten eq 6)."""
+        if self.throttle_slope is None or self.throttle_offset is None:
+            raise ValueError(f"vehicle '{self.name}' has no throttle-to-RPM fit")
+        return (omega_rad_s - self.throttle_offset) / self.throttle_slope
+
+    @property
+    def hover_throttle_pct(self) -> float | None:
+        if not self.has_throttle_map:
+            return None
+        return self.throttle_for_speed(self.hover_speed_rad_s)
+
+    @property
+    def max_thrust_per_rotor_n(self) -> float:
+        return self.thrust_coeff * self.max_speed_rad_s**2
+
+    @property
+    def thrust_to_weight(self) -> float:
+        return self.mixer[0].sum() * self.max_speed_rad_s**2 / self.weight_n
