@@ -31,73 +31,96 @@ S_RATE = 10
 S_ROTOR = 13
 NX = 17
 
-# canonical output state (12): x y z phi theta psi u v w p q r
+# --- canonical output state (NC): x y z phi theta psi u v w p q r -----------------
+C_X, C_Y, C_Z = 0, 1, 2  # position, world [m]
+C_PHI, C_THETA, C_PSI = 3, 4, 5  # ZYX Euler angles [rad]
+C_U, C_V, C_W = 6, 7, 8  # velocity, body [m/s]
+C_P, C_Q, C_R = 9, 10, 11  # rates, body [rad/s]
 NC = 12
 
+
+class Fields:
+    """Offsets of a flat row generated from (name, size) in order: each field starts where
+    the one before it ends (no offset is typed by hand; tests/test_layout.py checks them)."""
+
+    def __init__(self) -> None:
+        self.size = 0
+        self.fields: list[tuple[str, int, int]] = []  # (name, offset, size)
+
+    def add(self, name: str, size: int = 1) -> int:
+        """Append a field of ``size`` slots; its offset."""
+        offset = self.size
+        self.fields.append((name, offset, size))
+        self.size += size
+        return offset
+
+
 # --- vehicle parameters (N, NP) ---------------------------------------------------
-P_MASS = 0  # kg
-P_G = 1  # m/s^2
-P_J = 2  # 9 entries, row-major, kg m^2
-P_JINV = 11  # 9 entries, row-major
-P_JTP = 20  # rotor inertia kg m^2 (zero when the gyroscopic torque is off)
-P_MIX = 21  # 16 entries: allocation matrix A, [U1..U4] = A [Omega_i^2], row-major
-P_MIXINV = 37  # 16 entries: A^-1, row-major
-P_SPIN = 53  # 4 entries: +1 counter-clockwise seen from above, -1 clockwise
-P_TAU = 57  # motor time constant s (0: rotor speed follows its command at once)
-P_WMIN = 58  # rotor speed limits rad/s
-P_WMAX = 59
-P_CR = 60  # throttle map slope, rad/s per % throttle
-P_B = 61  # throttle map offset, rad/s
-P_CUTOFF = 62  # % throttle below which the motor stops
-P_DRAG = 63  # 6 entries: k1 k2 k3 [N s/m], k4 k5 [N s], k6 [N m s]
-P_ARM = 69  # arm length L [m] that multiplies k4, k5
-P_THRMIX = 70  # 16 entries: % throttle mixer, [mc_i] = M [Z, phi, theta, psi]
-P_CT = 86  # thrust coefficient N/(rad/s)^2
-P_GROUND = 87  # 1: a rough ground at z = 0 (the Quad-Sim kit's), 0: none
-P_DESAT = 88  # inverse mixer: 0 plain clipping, 1 attitude priority (collective first)
-P_INV_MASS = 89  # 1 / mass [1/kg] (the kernel multiplies: a division costs ~10 multiplies)
-P_INV_TAU = 90  # 1 / tau_m [1/s], 0 for instantaneous motors
-NP = 91
+PARAMS = Fields()
+P_MASS = PARAMS.add("P_MASS")  # kg
+P_G = PARAMS.add("P_G")  # m/s^2
+P_J = PARAMS.add("P_J", 9)  # inertia J, row-major [kg m^2]
+P_JINV = PARAMS.add("P_JINV", 9)  # J^-1, row-major
+P_JTP = PARAMS.add("P_JTP")  # rotor inertia kg m^2 (zero when the gyroscopic torque is off)
+P_MIX = PARAMS.add("P_MIX", 16)  # allocation matrix A, [U1..U4] = A [Omega_i^2], row-major
+P_MIXINV = PARAMS.add("P_MIXINV", 16)  # A^-1, row-major
+P_SPIN = PARAMS.add("P_SPIN", 4)  # +1 counter-clockwise seen from above, -1 clockwise
+P_TAU = PARAMS.add("P_TAU")  # motor time constant s (0: rotor speed follows its command at once)
+P_WMIN = PARAMS.add("P_WMIN")  # rotor speed limits rad/s
+P_WMAX = PARAMS.add("P_WMAX")
+P_CR = PARAMS.add("P_CR")  # throttle map slope, rad/s per % throttle
+P_B = PARAMS.add("P_B")  # throttle map offset, rad/s
+P_CUTOFF = PARAMS.add("P_CUTOFF")  # % throttle below which the motor stops
+P_DRAG = PARAMS.add("P_DRAG", 6)  # k1 k2 k3 [N s/m], k4 k5 [N s], k6 [N m s]
+P_ARM = PARAMS.add("P_ARM")  # arm length L [m] that multiplies k4, k5
+P_THRMIX = PARAMS.add("P_THRMIX", 16)  # % throttle mixer, [mc_i] = M [Z, phi, theta, psi]
+P_CT = PARAMS.add("P_CT")  # thrust coefficient N/(rad/s)^2
+P_GROUND = PARAMS.add("P_GROUND")  # 1: a rough ground at z = 0 (the Quad-Sim kit's), 0: none
+P_DESAT = PARAMS.add("P_DESAT")  # inverse mixer: 0 clipping, 1 attitude priority (collective first)
+P_INV_MASS = PARAMS.add("P_INV_MASS")  # 1 / mass [1/kg] (the kernel multiplies: no divisions)
+P_INV_TAU = PARAMS.add("P_INV_TAU")  # 1 / tau_m [1/s], 0 for instantaneous motors
+NP = PARAMS.size
 
 # --- disturbance columns (N or 1, T, ND) ------------------------------------------
-D_FORCE_W = 0  # force in world axes [N], 3 columns
-D_FORCE_B = 3  # force in body axes [N], 3 columns
-D_TORQUE_B = 6  # torque in body axes [N m], 3 columns
-D_WIND_W = 9  # wind velocity in world axes [m/s], 3 columns (drag acts on air-relative velocity)
-ND = 12
+DISTURBANCE = Fields()
+D_FORCE_W = DISTURBANCE.add("D_FORCE_W", 3)  # force in world axes [N], 3 columns
+D_FORCE_B = DISTURBANCE.add("D_FORCE_B", 3)  # force in body axes [N], 3 columns
+D_TORQUE_B = DISTURBANCE.add("D_TORQUE_B", 3)  # torque in body axes [N m], 3 columns
+D_WIND_W = DISTURBANCE.add("D_WIND_W", 3)  # wind in world axes [m/s] (drag acts on the air-relative velocity)
+ND = DISTURBANCE.size
 
-# --- controller gains -----------------------------------------------------------
-# gains (N, NG): per loop (roll, pitch, yaw, altitude) kp, ki, kd, integrator limit
-G_LOOP = 0  # loop l occupies G_LOOP + 4 l .. + 3
-G_KP = 0
-G_KI = 1
-G_KD = 2
-G_ILIM = 3
-G_HOVER = 16  # Quad-Sim: hover throttle offset %; Canal: hover speed Omega_0 rad/s
-G_POS_KP = 17  # position loop PD, rad per m
-G_POS_KD = 18  # rad per m/s
-G_TILT = 19  # attitude command limit rad (position loop, cascade)
-G_LQR = 20  # 48 entries: LQR gain K (4, 12) row-major, dU = -K e
-G_SE3_KX = 68  # 3 entries: position gain per axis [N/m]
-G_SE3_KV = 71  # 3 entries: velocity gain [N s/m]
-G_SE3_KR = 74  # 3 entries: attitude gain [N m/rad]
-G_SE3_KW = 77  # 3 entries: angular-rate gain [N m s/rad]
-G_CAS_POS = 80  # 2 entries: position P, horizontal / vertical [1/s]
-G_CAS_VEL = 82  # 4 entries: velocity kp_xy, ki_xy, kp_z, ki_z [1/s, 1/s^2]
-G_CAS_VMAX = 86  # 2 entries: velocity limits horizontal / vertical [m/s]
-G_CAS_AMAX = 88  # horizontal acceleration limit [m/s^2]
-G_CAS_ATT = 89  # 3 entries: attitude P [1/s] (roll, pitch, yaw)
-G_CAS_RATE_KP = 92  # 3 entries: rate P [1/s], torque = J (kp e_rate - kd rate_dot)
-G_CAS_RATE_MAX = 95  # 3 entries: rate limits [rad/s]
-NG = 98
+# --- controller gains (N or 1, NG): each controller reads its own fields -----------
+# per PID loop (roll, pitch, yaw, altitude) kp, ki, kd, integrator limit
+G_KP, G_KI, G_KD, G_ILIM = 0, 1, 2, 3
+GAINS = Fields()
+G_LOOP = GAINS.add("G_LOOP", 16)  # loop l occupies G_LOOP + 4 l .. + 3
+G_HOVER = GAINS.add("G_HOVER")  # Quad-Sim: hover throttle offset %; Canal: hover speed Omega_0 [rad/s]
+G_POS_KP = GAINS.add("G_POS_KP")  # position loop PD, rad per m
+G_POS_KD = GAINS.add("G_POS_KD")  # rad per m/s
+G_TILT = GAINS.add("G_TILT")  # attitude command limit rad (position loop, cascade)
+G_LQR = GAINS.add("G_LQR", 48)  # LQR gain K (4, 12) row-major, dU = -K e
+G_SE3_KX = GAINS.add("G_SE3_KX", 3)  # position gain per axis [N/m]
+G_SE3_KV = GAINS.add("G_SE3_KV", 3)  # velocity gain [N s/m]
+G_SE3_KR = GAINS.add("G_SE3_KR", 3)  # attitude gain [N m/rad]
+G_SE3_KW = GAINS.add("G_SE3_KW", 3)  # angular-rate gain [N m s/rad]
+G_CAS_POS = GAINS.add("G_CAS_POS", 2)  # position P, horizontal / vertical [1/s]
+G_CAS_VEL = GAINS.add("G_CAS_VEL", 4)  # velocity kp_xy, ki_xy, kp_z, ki_z [1/s, 1/s^2]
+G_CAS_VMAX = GAINS.add("G_CAS_VMAX", 2)  # velocity limits horizontal / vertical [m/s]
+G_CAS_AMAX = GAINS.add("G_CAS_AMAX")  # horizontal acceleration limit [m/s^2]
+G_CAS_ATT = GAINS.add("G_CAS_ATT", 3)  # attitude P [1/s] (roll, pitch, yaw)
+G_CAS_RATE_KP = GAINS.add("G_CAS_RATE_KP", 3)  # rate P [1/s], torque = J (kp e_rate - kd rate_dot)
+G_CAS_RATE_MAX = GAINS.add("G_CAS_RATE_MAX", 3)  # rate limits [rad/s]
+NG = GAINS.size
 
 # references of the closed loops (N or 1, K, NR): four channels, then velocity and
 # acceleration feed-forward in world axes (zero unless a trajectory gives them)
-R_ROLL, R_PITCH, R_YAW, R_ALT = 0, 1, 2, 3  # attitude / altitude loops
-R_X, R_Y = 0, 1  # the position loops read x, y, psi, z: x in 0, y in 1, psi 2, z 3
-R_VEL = 4  # 3 entries [m/s]
-R_ACC = 7  # 3 entries [m/s^2]
-NR = 10
+REFERENCES = Fields()
+R_CHANNELS = REFERENCES.add("R_CHANNELS", 4)  # the four channels of the command set
+R_VEL = REFERENCES.add("R_VEL", 3)  # velocity feed-forward [m/s]
+R_ACC = REFERENCES.add("R_ACC", 3)  # acceleration feed-forward [m/s^2]
+NR = REFERENCES.size
+R_ROLL, R_PITCH, R_YAW, R_ALT = (R_CHANNELS + i for i in range(4))  # attitude / altitude loops
+R_X, R_Y = R_CHANNELS, R_CHANNELS + 1  # the position loops read x, y, psi, z (psi in R_YAW, z in R_ALT)
 
 # status
 STATUS_OK = 0

@@ -16,6 +16,15 @@ import numpy as np
 from ..dynamics.common import inline
 from ..dynamics.jit import block_jit
 from ..layout import (
+    C_P,
+    C_PHI,
+    C_PSI,
+    C_Q,
+    C_R,
+    C_THETA,
+    C_X,
+    C_Y,
+    C_Z,
     G_CAS_AMAX,
     G_CAS_ATT,
     G_CAS_POS,
@@ -53,9 +62,9 @@ def update(C, REF, G, INTEG, INTEG_NEW, P, dt, REQ, ATT):
         g = P[P_G, j]
         vx, vy, vz = world_velocity(C, j)
         # position -> velocity
-        vcx = G[G_CAS_POS, j] * (REF[0, j] - C[0, j]) + REF[R_VEL, j]
-        vcy = G[G_CAS_POS, j] * (REF[1, j] - C[1, j]) + REF[R_VEL + 1, j]
-        vcz = G[G_CAS_POS + 1, j] * (REF[3, j] - C[2, j]) + REF[R_VEL + 2, j]
+        vcx = G[G_CAS_POS, j] * (REF[0, j] - C[C_X, j]) + REF[R_VEL, j]
+        vcy = G[G_CAS_POS, j] * (REF[1, j] - C[C_Y, j]) + REF[R_VEL + 1, j]
+        vcz = G[G_CAS_POS + 1, j] * (REF[3, j] - C[C_Z, j]) + REF[R_VEL + 2, j]
         vcx, vcy = _limit_norm2(vcx, vcy, G[G_CAS_VMAX, j])
         vcz = clip(vcz, G[G_CAS_VMAX + 1, j])
         # velocity -> acceleration (PI, integrators clamped to what the limit allows)
@@ -81,17 +90,17 @@ def update(C, REF, G, INTEG, INTEG_NEW, P, dt, REQ, ATT):
         acc[0], acc[1] = _limit_norm2(acc[0], acc[1], a_lim)
         # acceleration -> tilt references in yaw-aligned axes, thrust
         psi_ref = REF[2, j]
-        cp, sp = np.cos(C[5, j]), np.sin(C[5, j])
+        cp, sp = np.cos(C[C_PSI, j]), np.sin(C[C_PSI, j])
         a_fwd = cp * acc[0] + sp * acc[1]
         a_left = -sp * acc[0] + cp * acc[1]
         tilt = G[G_TILT, j]
         theta_d = clip(np.arctan2(a_fwd, g + acc[2]), tilt)
         phi_d = clip(np.arctan2(-a_left * np.cos(theta_d), g + acc[2]), tilt)
-        cos_tilt = max(np.cos(C[3, j]) * np.cos(C[4, j]), 0.2)
+        cos_tilt = max(np.cos(C[C_PHI, j]) * np.cos(C[C_THETA, j]), 0.2)
         REQ[0, j] = m * (g + acc[2]) / cos_tilt
         # attitude -> body-rate commands -> torques
-        e_att = (phi_d - C[3, j], theta_d - C[4, j], wrap_angle(psi_ref - C[5, j]))
-        w = (C[9, j], C[10, j], C[11, j])
+        e_att = (phi_d - C[C_PHI, j], theta_d - C[C_THETA, j], wrap_angle(psi_ref - C[C_PSI, j]))
+        w = (C[C_P, j], C[C_Q, j], C[C_R, j])
         for k in range(3):
             rate_cmd = clip(G[G_CAS_ATT + k, j] * e_att[k], G[G_CAS_RATE_MAX + k, j])
             dw[k] = G[G_CAS_RATE_KP + k, j] * (rate_cmd - w[k])

@@ -15,7 +15,23 @@ import numpy as np
 from ..dynamics.common import rotation_entries
 from ..dynamics.jit import block_jit
 from ..dynamics.trig import sincos
-from ..layout import G_SE3_KR, G_SE3_KV, G_SE3_KW, G_SE3_KX, P_G, P_J, P_MASS, R_ACC, R_VEL
+from ..layout import (
+    C_P,
+    C_PHI,
+    C_PSI,
+    C_Q,
+    C_R,
+    C_THETA,
+    G_SE3_KR,
+    G_SE3_KV,
+    G_SE3_KW,
+    G_SE3_KX,
+    P_G,
+    P_J,
+    P_MASS,
+    R_ACC,
+    R_VEL,
+)
 from .pid import world_velocity
 
 
@@ -29,9 +45,9 @@ def update(C, REF, G, INTEG, INTEG_NEW, P, dt, REQ, ATT):
     for j in range(C.shape[1]):
         m = P[P_MASS, j]
         g = P[P_G, j]
-        sf, cf = sincos(C[3, j])
-        st, ct = sincos(C[4, j])
-        sp, cp = sincos(C[5, j])
+        sf, cf = sincos(C[C_PHI, j])
+        st, ct = sincos(C[C_THETA, j])
+        sp, cp = sincos(C[C_PSI, j])
         r = rotation_entries(sf, cf, st, ct, sp, cp)
         for a in range(3):
             for b in range(3):
@@ -71,7 +87,7 @@ def update(C, REF, G, INTEG, INTEG_NEW, P, dt, REQ, ATT):
         REQ[0, j] = max(F[0] * R[0, 2] + F[1] * R[1, 2] + F[2] * R[2, 2], 0.0)
         E = Rd.T @ R - R.T @ Rd
         e_r = (0.5 * E[2, 1], 0.5 * E[0, 2], 0.5 * E[1, 0])
-        wx, wy, wz = C[9, j], C[10, j], C[11, j]
+        wx, wy, wz = C[C_P, j], C[C_Q, j], C[C_R, j]
         k0 = P_J
         jwx = P[k0, j] * wx + P[k0 + 1, j] * wy + P[k0 + 2, j] * wz
         jwy = P[k0 + 3, j] * wx + P[k0 + 4, j] * wy + P[k0 + 5, j] * wz

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..dynamics.jit import block_jit
 from ..dynamics.trig import sincos
-from ..layout import G_LQR, P_G, P_MASS, R_ACC, R_VEL
+from ..layout import C_P, C_PHI, C_PSI, C_Q, C_R, C_THETA, C_X, C_Y, C_Z, G_LQR, P_G, P_MASS, R_ACC, R_VEL
 from .pid import world_velocity, wrap_angle
 
 
@@ -27,10 +27,10 @@ def update(C, REF, G, INTEG, INTEG_NEW, P, dt, REQ, ATT):
     for j in range(C.shape[1]):
         m = P[P_MASS, j]
         g = P[P_G, j]
-        psi = C[5, j]
+        psi = C[C_PSI, j]
         sp, cp = sincos(psi)
         vx, vy, vz = world_velocity(C, j)
-        ex, ey, ez = C[0, j] - REF[0, j], C[1, j] - REF[1, j], C[2, j] - REF[3, j]
+        ex, ey, ez = C[C_X, j] - REF[0, j], C[C_Y, j] - REF[1, j], C[C_Z, j] - REF[3, j]
         evx, evy, evz = vx - REF[R_VEL, j], vy - REF[R_VEL + 1, j], vz - REF[R_VEL + 2, j]
         ax, ay = REF[R_ACC, j], REF[R_ACC + 1, j]
         e[0] = cp * ex + sp * ey
@@ -38,15 +38,15 @@ def update(C, REF, G, INTEG, INTEG_NEW, P, dt, REQ, ATT):
         e[2] = ez
         theta_ff = (cp * ax + sp * ay) / g
         phi_ff = -(-sp * ax + cp * ay) / g
-        e[3] = C[3, j] - phi_ff
-        e[4] = C[4, j] - theta_ff
+        e[3] = C[C_PHI, j] - phi_ff
+        e[4] = C[C_THETA, j] - theta_ff
         e[5] = wrap_angle(psi - REF[2, j])
         e[6] = cp * evx + sp * evy
         e[7] = -sp * evx + cp * evy
         e[8] = evz
-        e[9] = C[9, j]
-        e[10] = C[10, j]
-        e[11] = C[11, j]
+        e[9] = C[C_P, j]
+        e[10] = C[C_Q, j]
+        e[11] = C[C_R, j]
         for i in range(4):
             acc = 0.0
             for k in range(12):

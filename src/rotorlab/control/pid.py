@@ -11,7 +11,23 @@ import numpy as np
 
 from ..dynamics.common import inline, rotation_entries
 from ..dynamics.trig import sincos
-from ..layout import G_ILIM, G_KD, G_KI, G_KP, G_LOOP
+from ..layout import (
+    C_P,
+    C_PHI,
+    C_PSI,
+    C_Q,
+    C_R,
+    C_THETA,
+    C_U,
+    C_V,
+    C_W,
+    C_Z,
+    G_ILIM,
+    G_KD,
+    G_KI,
+    G_KP,
+    G_LOOP,
+)
 
 TWO_PI = 2.0 * np.pi
 
@@ -32,11 +48,11 @@ def clip(v, lim):
 @inline
 def world_velocity(C, j):
     """World velocity (3 scalars) [m/s] of lane j of a canonical block C (NC, L)."""
-    sf, cf = sincos(C[3, j])
-    st, ct = sincos(C[4, j])
-    sp, cp = sincos(C[5, j])
+    sf, cf = sincos(C[C_PHI, j])
+    st, ct = sincos(C[C_THETA, j])
+    sp, cp = sincos(C[C_PSI, j])
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_entries(sf, cf, st, ct, sp, cp)
-    u, v, w = C[6, j], C[7, j], C[8, j]
+    u, v, w = C[C_U, j], C[C_V, j], C[C_W, j]
     return (
         r00 * u + r01 * v + r02 * w,
         r10 * u + r11 * v + r12 * w,
@@ -91,19 +107,19 @@ def attitude_altitude_loops(C, ref_phi, ref_theta, ref_psi, ref_z, G, INTEG, INT
     INTEG_NEW (4, L) where their advanced values go."""
     zdot = world_velocity(C, j)[2]
     o_roll, i_roll = pid_loop(
-        ref_phi - C[3, j], C[9, j], G[_ROLL + G_KP, j], G[_ROLL + G_KI, j], G[_ROLL + G_KD, j],
+        ref_phi - C[C_PHI, j], C[C_P, j], G[_ROLL + G_KP, j], G[_ROLL + G_KI, j], G[_ROLL + G_KD, j],
         G[_ROLL + G_ILIM, j], INTEG[0, j], dt,
     )  # fmt: skip
     o_pitch, i_pitch = pid_loop(
-        ref_theta - C[4, j], C[10, j], G[_PITCH + G_KP, j], G[_PITCH + G_KI, j], G[_PITCH + G_KD, j],
+        ref_theta - C[C_THETA, j], C[C_Q, j], G[_PITCH + G_KP, j], G[_PITCH + G_KI, j], G[_PITCH + G_KD, j],
         G[_PITCH + G_ILIM, j], INTEG[1, j], dt,
     )  # fmt: skip
     o_yaw, i_yaw = pid_loop(
-        wrap_angle(ref_psi - C[5, j]), C[11, j], G[_YAW + G_KP, j], G[_YAW + G_KI, j], G[_YAW + G_KD, j],
+        wrap_angle(ref_psi - C[C_PSI, j]), C[C_R, j], G[_YAW + G_KP, j], G[_YAW + G_KI, j], G[_YAW + G_KD, j],
         G[_YAW + G_ILIM, j], INTEG[2, j], dt,
     )  # fmt: skip
     o_alt, i_alt = pid_loop(
-        ref_z - C[2, j], zdot, G[_ALT + G_KP, j], G[_ALT + G_KI, j], G[_ALT + G_KD, j],
+        ref_z - C[C_Z, j], zdot, G[_ALT + G_KP, j], G[_ALT + G_KI, j], G[_ALT + G_KD, j],
         G[_ALT + G_ILIM, j], INTEG[3, j], dt,
     )  # fmt: skip
     INTEG_NEW[0, j] = i_roll

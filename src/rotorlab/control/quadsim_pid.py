@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from ..dynamics.common import inline
 from ..dynamics.jit import block_jit
-from ..layout import G_HOVER, P_THRMIX
+from ..layout import C_P, C_PHI, C_PSI, C_Q, C_R, C_THETA, C_Z, G_HOVER, P_THRMIX
 from .pid import altitude_gains, pid_loop, pitch_gains, roll_gains, world_velocity, wrap_angle, yaw_gains
 
 
@@ -33,14 +33,14 @@ def track(C, ATT, G, INTEG, INTEG_NEW, P, dt, REQ):
         # function the loop no longer vectorises
         zdot = world_velocity(C, j)[2]
         kp, ki, kd, lim = roll_gains(G, j)
-        o_roll, i_roll = pid_loop(ATT[0, j] - C[3, j], C[9, j], kp, ki, kd, lim, INTEG[0, j], dt)
+        o_roll, i_roll = pid_loop(ATT[0, j] - C[C_PHI, j], C[C_P, j], kp, ki, kd, lim, INTEG[0, j], dt)
         kp, ki, kd, lim = pitch_gains(G, j)
-        o_pitch, i_pitch = pid_loop(ATT[1, j] - C[4, j], C[10, j], kp, ki, kd, lim, INTEG[1, j], dt)
+        o_pitch, i_pitch = pid_loop(ATT[1, j] - C[C_THETA, j], C[C_Q, j], kp, ki, kd, lim, INTEG[1, j], dt)
         kp, ki, kd, lim = yaw_gains(G, j)
-        e_yaw = wrap_angle(ATT[2, j] - C[5, j])
-        o_yaw, i_yaw = pid_loop(e_yaw, C[11, j], kp, ki, kd, lim, INTEG[2, j], dt)
+        e_yaw = wrap_angle(ATT[2, j] - C[C_PSI, j])
+        o_yaw, i_yaw = pid_loop(e_yaw, C[C_R, j], kp, ki, kd, lim, INTEG[2, j], dt)
         kp, ki, kd, lim = altitude_gains(G, j)
-        o_alt, i_alt = pid_loop(ATT[3, j] - C[2, j], zdot, kp, ki, kd, lim, INTEG[3, j], dt)
+        o_alt, i_alt = pid_loop(ATT[3, j] - C[C_Z, j], zdot, kp, ki, kd, lim, INTEG[3, j], dt)
         INTEG_NEW[0, j] = i_roll
         INTEG_NEW[1, j] = i_pitch
         INTEG_NEW[2, j] = i_yaw

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from ..dynamics.jit import block_jit
 from ..dynamics.trig import sincos
-from ..layout import G_POS_KD, G_POS_KP, G_TILT
+from ..layout import C_PSI, C_X, C_Y, G_POS_KD, G_POS_KP, G_TILT
 from .pid import clip, world_velocity
 from .quadsim_pid import track
 
@@ -19,8 +19,8 @@ from .quadsim_pid import track
 def update(C, REF, G, INTEG, INTEG_NEW, P, dt, REQ, ATT):
     """One controller update of a block (arguments as rotorlab.control.quadsim_pid.update)."""
     for j in range(C.shape[1]):
-        sp, cp = sincos(C[5, j])
-        ex, ey = REF[0, j] - C[0, j], REF[1, j] - C[1, j]
+        sp, cp = sincos(C[C_PSI, j])
+        ex, ey = REF[0, j] - C[C_X, j], REF[1, j] - C[C_Y, j]
         vx, vy, _ = world_velocity(C, j)
         ebx = cp * ex + sp * ey
         eby = -sp * ex + cp * ey

@@ -12,7 +12,27 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..layout import NC, NX, P_GROUND, S_ATT, S_POS, S_RATE, S_ROTOR, S_VEL, STATUS_DIVERGED, STATUS_SINGULAR
+from ..layout import (
+    C_P,
+    C_PHI,
+    C_PSI,
+    C_Q,
+    C_R,
+    C_THETA,
+    C_U,
+    C_V,
+    C_W,
+    NC,
+    NX,
+    P_GROUND,
+    S_ATT,
+    S_POS,
+    S_RATE,
+    S_ROTOR,
+    S_VEL,
+    STATUS_DIVERGED,
+    STATUS_SINGULAR,
+)
 from .common import inline, quaternion_entries, rotation_entries
 from .trig import sincos
 
@@ -40,31 +60,31 @@ def canonical_lanes(X, C, quaternion, world_velocity, euler_rates):
             phi, theta, psi = _euler_of_quaternion(X, j)
         else:
             phi, theta, psi = X[S_ATT, j], X[S_ATT + 1, j], X[S_ATT + 2, j]
-        C[3, j] = phi
-        C[4, j] = theta
-        C[5, j] = psi
+        C[C_PHI, j] = phi
+        C[C_THETA, j] = theta
+        C[C_PSI, j] = psi
         a, b, c = X[S_VEL, j], X[S_VEL + 1, j], X[S_VEL + 2, j]
         sf, cf = sincos(phi)
         st, ct = sincos(theta)
         if world_velocity:
             sp, cp = sincos(psi)
             r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_entries(sf, cf, st, ct, sp, cp)
-            C[6, j] = r00 * a + r10 * b + r20 * c
-            C[7, j] = r01 * a + r11 * b + r21 * c
-            C[8, j] = r02 * a + r12 * b + r22 * c
+            C[C_U, j] = r00 * a + r10 * b + r20 * c
+            C[C_V, j] = r01 * a + r11 * b + r21 * c
+            C[C_W, j] = r02 * a + r12 * b + r22 * c
         else:
-            C[6, j] = a
-            C[7, j] = b
-            C[8, j] = c
+            C[C_U, j] = a
+            C[C_V, j] = b
+            C[C_W, j] = c
         fd, td, pd = X[S_RATE, j], X[S_RATE + 1, j], X[S_RATE + 2, j]
         if euler_rates:
-            C[9, j] = fd - st * pd
-            C[10, j] = cf * td + sf * ct * pd
-            C[11, j] = -sf * td + cf * ct * pd
+            C[C_P, j] = fd - st * pd
+            C[C_Q, j] = cf * td + sf * ct * pd
+            C[C_R, j] = -sf * td + cf * ct * pd
         else:
-            C[9, j] = fd
-            C[10, j] = td
-            C[11, j] = pd
+            C[C_P, j] = fd
+            C[C_Q, j] = td
+            C[C_R, j] = pd
 
 
 @inline

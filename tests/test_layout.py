@@ -1,0 +1,58 @@
+"""The kernel's array offsets: generated from (name, size) in order, contiguous, named."""
+
+from __future__ import annotations
+
+import pytest
+
+from rotorlab import layout
+
+
+@pytest.mark.parametrize("fields,total", [
+    (layout.PARAMS, layout.NP), (layout.DISTURBANCE, layout.ND), (layout.GAINS, layout.NG),
+    (layout.REFERENCES, layout.NR),
+])  # fmt: skip
+def test_fields_tile_their_row(fields, total):
+    """Each field starts where the one before it ends, and together they fill the row."""
+    end = 0
+    for name, offset, size in fields.fields:
+        assert offset == end, name
+        assert size >= 1, name
+        assert getattr(layout, name) == offset, name  # the module constant is that offset
+        end += size
+    assert end == total
+
+
+def test_names_are_unique_across_rows():
+    rows = (layout.PARAMS, layout.DISTURBANCE, layout.GAINS, layout.REFERENCES)
+    names = [n for f in rows for n, _, _ in f.fields]
+    assert len(names) == len(set(names))
+
+
+def test_canonical_slots_are_the_result_columns():
+    """C_* name the canonical state in the order of the result's columns."""
+    from rotorlab.linearize import state_names
+
+    slots = [layout.C_X, layout.C_Y, layout.C_Z, layout.C_PHI, layout.C_THETA, layout.C_PSI,
+             layout.C_U, layout.C_V, layout.C_W, layout.C_P, layout.C_Q, layout.C_R]  # fmt: skip
+    assert slots == list(range(layout.NC))
+    assert [n.upper() for n in state_names] == [
+        "X", "Y", "Z", "PHI", "THETA", "PSI", "U", "V", "W", "P", "Q", "R",
+    ]  # fmt: skip
+
+
+def test_every_parameter_is_packed():
+    """vehicle_params writes every field of the row: none is left at its initial zero by
+    omission (checked with a vehicle whose every packed quantity is non-zero)."""
+    import numpy as np
+
+    from rotorlab.params import vehicle_params
+    from rotorlab.vehicle.build import load_vehicle
+
+    v = load_vehicle("quadsim-plus")
+    p = vehicle_params(v, drag=True, gyroscopic=True, ground=True, desaturation="attitude-priority")
+    assert p.shape == (layout.NP,)
+    # fields that are zero for this vehicle by its physics, not by omission
+    zero_ok = {"P_DRAG", "P_J", "P_JINV", "P_MIX", "P_MIXINV", "P_THRMIX", "P_WMIN"}
+    for name, offset, size in layout.PARAMS.fields:
+        if name not in zero_ok:
+            assert np.all(p[offset : offset + size] != 0.0), name
