@@ -13,10 +13,10 @@ import copy
 import numpy as np
 import pytest
 
-from rotorlab.batch import simulate_batch, structure_key
 from rotorlab.errors import InputError
 from rotorlab.scenario.build import load_scenario, parse_scenario
 from rotorlab.scenario.variants import variant
+from rotorlab.sim.batch import simulate_batch, structure_key
 from rotorlab.sim.simulate import simulate
 
 #: Result arrays compared element for element (NaN where a quantity does not apply)

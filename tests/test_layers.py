@@ -33,7 +33,7 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     # a flight's data and its formats; the simulator returns Results, so this sits below it
     ("output", ("rotorlab.output",)),
     # flying: kernels, packing, simulate, the adaptive integrator, batches
-    ("sim", ("rotorlab.sim", "rotorlab.batch")),
+    ("sim", ("rotorlab.sim",)),
     ("analysis", ("rotorlab.analysis",)),
     ("validation", ("rotorlab.validation",)),
     ("commands", ("rotorlab.commands",)),

@@ -56,7 +56,7 @@ def golden_rows(n: int) -> np.ndarray:
 def variant_scenario(example: str, overrides: dict):
     """The scenario of a golden variant: a shipped example with overrides."""
     import rotorlab
-    from rotorlab.batch import variant
+    from rotorlab.scenario.variants import variant
 
     return variant(rotorlab.load_scenario(ROOT / "examples" / f"{example}.toml"), overrides)
 

@@ -15,12 +15,12 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from ..batch import DEFAULT_CHUNK
 from ..config import StrictModel, read_toml, validate
 from ..errors import InputError
 from ..layout import NC
 from ..scenario.build import Scenario, load_scenario
 from ..scenario.variants import get_dotted, variant, vehicle_table
+from ..sim.batch import DEFAULT_CHUNK
 
 # --------------------------------------------------------------------------- schema
 

@@ -1,7 +1,7 @@
 """Parameter sweeps, flown: every run through the batch kernel, reduced to metrics, into one table.
 
 Every run of a :class:`~rotorlab.analysis.sweep.Sweep` is flown through the batch kernel
-(rotorlab.batch), reduced to metrics, and collected into one table: parameters, then
+(rotorlab.sim.batch), reduced to metrics, and collected into one table: parameters, then
 metrics, one row per run. Runs that fail are recorded with their status; they never stop
 the sweep. Chunks of runs can be sent to a Dask cluster; the table is the same as a local
 run's.
@@ -16,11 +16,11 @@ from typing import Any
 
 import numpy as np
 
-from ..batch import fly_groups
 from ..errors import InputError
 from ..output.result import STATE_NAMES, Result
 from ..scenario.build import Scenario
 from ..scenario.variants import variant
+from ..sim.batch import fly_groups
 from ..sim.pack import result_from_outputs
 from .metrics import channel_metrics, max_tilt_rad
 from .sweep import Sweep

@@ -2,7 +2,7 @@
 
 :func:`tune` searches controller gains (the PID loops of the Quad-Sim and Canal
 controllers, the position loop, or the diagonal LQR weights) with a seeded evolution
-strategy in log-space and flies every generation in ONE :func:`~rotorlab.batch.simulate_batch`
+strategy in log-space and flies every generation in ONE :func:`~rotorlab.sim.batch.simulate_batch`
 call. :func:`write_tuned` writes the tuned scenario file. The objective is the normalised
 ITAE of :mod:`rotorlab.analysis.itae`; each flight is also judged by python-control's
 ``step_info`` (:mod:`rotorlab.analysis.step_info`); the parameters, their defaults and
@@ -33,11 +33,11 @@ from typing import Any
 import numpy as np
 
 from .. import units
-from ..batch import simulate_batch
 from ..errors import InputError
 from ..output.result import Result
 from ..scenario.build import Scenario
 from ..scenario.variants import variant_data
+from ..sim.batch import simulate_batch
 from ..vehicle.build import PRESETS
 from .itae import itae_channels
 from .metrics import max_tilt_rad

@@ -3,7 +3,7 @@
 An override is a dotted key into the scenario file and a value, e.g.
 ``{"vehicle.mass_kg": 1.1, "controller.roll.kp": 3.0, "initial.phi_deg": 5}``; each
 variant is validated exactly like a file, so a bad override is an InputError naming its
-key. Batches (rotorlab.batch), sweeps and tuning fly the variants made here.
+key. Batches (rotorlab.sim.batch), sweeps and tuning fly the variants made here.
 """
 
 from __future__ import annotations

@@ -4,9 +4,6 @@ The variants are made, and validated like files, by :mod:`rotorlab.scenario.vari
 Runs that share their structure (model, controller, integrator, steps) fly together in
 one kernel call, parallel over the cores; element i of the result equals
 ``simulate(variant_i)`` exactly.
-
-This module belongs to the simulator layer (with rotorlab.sim); it stays at
-``rotorlab.batch`` because tests/golden/record.py imports ``variant`` from here.
 """
 
 from __future__ import annotations
@@ -16,11 +13,11 @@ from typing import Any
 
 import numpy as np
 
-from .output.result import Result
-from .scenario.build import Scenario
-from .scenario.variants import variant
-from .sim.pack import prepare, result_from_outputs
-from .sim.simulate import run_prepared, simulate
+from ..output.result import Result
+from ..scenario.build import Scenario
+from ..scenario.variants import variant
+from .pack import prepare, result_from_outputs
+from .simulate import run_prepared, simulate
 
 #: runs flown per kernel call when none is given (bounds the memory of full outputs)
 DEFAULT_CHUNK = 256
