@@ -183,7 +183,7 @@ def _expected(err: dict[str, Any]) -> str:
         msg = msg[len("expected ") :]
     value = err.get("input")
     if isinstance(value, float) and not math.isfinite(value):
-        msg = f"a finite number ({msg})" if msg else "a finite number"
+        msg = f"a finite number ({msg})" if msg and "finite" not in msg else "a finite number"
     if not msg:
         return "a valid value"
     return msg[0].lower() + msg[1:] if not msg[:2].isupper() else msg

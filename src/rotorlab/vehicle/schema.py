@@ -19,12 +19,8 @@ from ..config import StrictModel
 
 
 class _Positive(StrictModel):
-    @field_validator("*", mode="after")
-    @classmethod
-    def _finite(cls, v):
-        if isinstance(v, float) and not math.isfinite(v):
-            raise ValueError("a finite number")
-        return v
+    """An inertia component: positive sizes (Field bounds); NaN and inf are refused by
+    StrictModel's configuration (allow_inf_nan=False)."""
 
 
 class MotorComponent(_Positive):
@@ -200,9 +196,3 @@ class VehicleFile(StrictModel):
     motor: MotorSpec
     drag: DragSpec = DragSpec()
 
-    @field_validator("mass_kg", "gravity_m_s2")
-    @classmethod
-    def _finite(cls, v):
-        if not math.isfinite(v):
-            raise ValueError("a finite positive number")
-        return v
