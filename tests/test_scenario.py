@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from rotorlab.control.gains.quadsim_pid import QUADSIM_GAINS
 from rotorlab.layout import G_HOVER, G_ILIM, G_KD, G_KI, G_KP, G_POS_KD, G_POS_KP, G_TILT, NG
 from rotorlab.scenario.build import Scenario, load_scenario, parse_scenario
-from rotorlab.scenario.gains import QUADSIM_GAINS
 from rotorlab.scenario.signals import Constant, Step, Sum, Table
 from rotorlab.vehicle.build import load_vehicle
 

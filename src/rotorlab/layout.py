@@ -110,6 +110,9 @@ G_CAS_AMAX = GAINS.add("G_CAS_AMAX")  # horizontal acceleration limit [m/s^2]
 G_CAS_ATT = GAINS.add("G_CAS_ATT", 3)  # attitude P [1/s] (roll, pitch, yaw)
 G_CAS_RATE_KP = GAINS.add("G_CAS_RATE_KP", 3)  # rate P [1/s], torque = J (kp e_rate - kd rate_dot)
 G_CAS_RATE_MAX = GAINS.add("G_CAS_RATE_MAX", 3)  # rate limits [rad/s]
+G_APD_KP = GAINS.add("G_APD_KP", 3)  # attitude PD: kp per axis [1/s^2], torque = J (kp e - kd omega)
+G_APD_KD = GAINS.add("G_APD_KD", 3)  # kd per axis [1/s]
+G_APD_Z = GAINS.add("G_APD_Z", 2)  # altitude kp [N/m], kd [N s/m] around m g / (cos phi cos theta)
 NG = GAINS.size
 
 # references of the closed loops (N or 1, K, NR): four channels, then velocity and

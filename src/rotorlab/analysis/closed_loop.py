@@ -5,16 +5,18 @@ controller update with its zero-order hold, then the plant integrated over the p
 with the scenario's motors and integrator), differentiated by central differences with
 respect to the model state and the loop integrators; its eigenvalues z give the
 continuous-time poles s = ln(z) / T. Slots that carry no dynamics (the unused attitude
-slot of Euler models, the rotor speeds of instantaneous motors, integrators of loops
-without integral gain) are left out. States no loop acts on (x, y and their velocities
-under an attitude-only controller) show as poles at 0.
+slot of Euler models, the rotor speeds of instantaneous motors, loop integrators without
+integral gain: the controller's gains module says which carry dynamics) are left out.
+States no loop acts on (x, y and their velocities under an attitude-only controller)
+show as poles at 0.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..layout import G_CAS_VEL, G_KI, G_LOOP, NC, NR, NX, P_TAU, S_ATT, S_ROTOR
+from ..control.registry import controller_entry
+from ..layout import NC, NR, NX, P_TAU, S_ATT, S_ROTOR
 from ..scenario.build import Scenario
 from ..sim.one_vehicle import OneVehicle
 from ..sim.pack import model_state, prepare
@@ -39,17 +41,6 @@ def _kept_slots(model: str, instantaneous_motors: bool) -> list[int]:
     if instantaneous_motors:
         keep = [i for i in keep if not S_ROTOR <= i < S_ROTOR + 4]
     return keep
-
-
-def _used_integrators(scenario: Scenario) -> list[int]:
-    """Loop integrator slots that carry dynamics (integral gain > 0)."""
-    g = scenario.gains
-    if scenario.controller in ("quadsim-pid", "quadsim-position", "canal-pd"):
-        return [loop for loop in range(4) if g[G_LOOP + 4 * loop + G_KI] > 0.0]
-    if scenario.controller == "cascade":
-        used = [0, 1] if g[G_CAS_VEL + 1] > 0.0 else []
-        return used + ([2] if g[G_CAS_VEL + 3] > 0.0 else [])
-    return []
 
 
 def closed_loop_poles(scenario: Scenario, eps: float = 1e-6) -> np.ndarray:
@@ -78,7 +69,8 @@ def closed_loop_poles(scenario: Scenario, eps: float = 1e-6) -> np.ndarray:
         return np.concatenate([veh.x[:, 0], veh.integ[:, 0]])
 
     z0 = np.concatenate([x_trim, np.zeros(4)])
-    keep = _kept_slots(sc.model, p[P_TAU] <= 0.0) + [NX + i for i in _used_integrators(sc)]
+    used = controller_entry(sc.controller).gains_module().used_integrators(sc.gains)
+    keep = _kept_slots(sc.model, p[P_TAU] <= 0.0) + [NX + i for i in used]
     n = len(keep)
     J = np.empty((n, n))
     for col, j in enumerate(keep):

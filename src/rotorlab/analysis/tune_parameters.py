@@ -1,6 +1,7 @@
 """What :func:`rotorlab.analysis.tune.tune` searches: dotted keys of the scenario file,
 their start values (the file's, else the controller's defaults) and the overrides a set of
-values makes."""
+values makes. What a controller tunes by default and its defaults are its gains module's
+(``tuning``, ``start_value``: rotorlab.control.gains)."""
 
 from __future__ import annotations
 
@@ -8,21 +9,17 @@ import re
 from collections.abc import Mapping
 from typing import Any
 
-from .. import units
+from ..control.registry import controller_entry
 from ..errors import InputError
-from ..layout import G_ILIM, G_KD, G_KI, G_KP, G_POS_KD, G_POS_KP, G_TILT
 from ..scenario.build import Scenario
 from ..scenario.variants import get_dotted
 
-#: the PID loops in gain-array order and the attitude channel each one tracks
-LOOPS = ("roll", "pitch", "yaw", "altitude")
-_LOOP_CHANNEL = {"roll": "phi", "pitch": "theta", "yaw": "psi", "altitude": "z"}
-_PID_SLOTS = {"kp": G_KP, "ki": G_KI, "kd": G_KD, "integrator_limit": G_ILIM}
 _INDEXED = re.compile(r"^(.+)\[(\d+)\]$")
 
 
 def default_parameters(base: Scenario) -> list[str]:
-    """The dotted keys :func:`tune` searches when none are given.
+    """The dotted keys :func:`tune` searches when none are given: the controller's gains
+    module says (its ``tuning``, rotorlab.control.gains).
 
     quadsim-pid, canal-pd: kp, ki, kd of the loops whose channel is commanded (roll phi,
     pitch theta, yaw psi, altitude z), except gains that are zero in the scenario (a PD
@@ -31,8 +28,6 @@ def default_parameters(base: Scenario) -> list[str]:
     (``controller.lqr.q[i]``, ``controller.lqr.r[j]``).
     """
     ctrl = base.controller
-    if ctrl == "lqr":
-        return [f"controller.lqr.q[{i}]" for i in range(12)] + [f"controller.lqr.r[{j}]" for j in range(4)]
     if ctrl == "none":
         raise InputError(
             f"{base.source}: controller 'none' flies open loop: there are no gains to tune",
@@ -40,7 +35,8 @@ def default_parameters(base: Scenario) -> list[str]:
             key="controller.type",
             value=ctrl,
         )
-    if ctrl not in ("quadsim-pid", "canal-pd", "quadsim-position"):
+    tuning = getattr(controller_entry(ctrl).gains_module(), "tuning", None)
+    if tuning is None:
         raise InputError(
             f"{base.source}: controller '{ctrl}' has no default tuning parameters; "
             "name the dotted keys to tune (e.g. controller.se3.kx)",
@@ -49,18 +45,7 @@ def default_parameters(base: Scenario) -> list[str]:
             value=ctrl,
         )
     commanded = {n for n, c in zip(base.command_names, base.commanded, strict=True) if c}
-    keys: list[str] = []
-    if ctrl == "quadsim-position":
-        keys += ["controller.position.kp", "controller.position.kd"]
-    for loop_idx, loop in enumerate(LOOPS):
-        active = _LOOP_CHANNEL[loop] in commanded or (
-            ctrl == "quadsim-position" and loop in ("roll", "pitch") and commanded & {"x", "y"}
-        )
-        if not active:
-            continue
-        for gain in ("kp", "ki", "kd"):
-            if base.gains[4 * loop_idx + _PID_SLOTS[gain]] > 0:
-                keys.append(f"controller.{loop}.{gain}")
+    keys = tuning(commanded, base.gains)
     if not keys:
         raise InputError(
             f"{base.source}: no commanded channel with a loop to tune", file=base.source, key="commands"
@@ -68,21 +53,30 @@ def default_parameters(base: Scenario) -> list[str]:
     return keys
 
 
+def _controller_default(base: Scenario, key: str) -> Any:
+    """The controller's default of a dotted key under [controller] (None: none known)."""
+    prefix = "controller."
+    if not key.startswith(prefix):
+        return None
+    start = getattr(controller_entry(base.controller).gains_module(), "start_value", None)
+    return None if start is None else start(key[len(prefix) :], base.gains, base.vehicle)
+
+
 def _list_default(base: Scenario, key: str) -> list[float]:
+    """The list at ``key``: the file's, else the controller's (which, for a per-axis gain
+    the file gives as one number, is that number per axis as packed)."""
     try:
-        return [float(v) for v in get_dotted(base.raw or {}, key)]
+        given = get_dotted(base.raw or {}, key)
     except KeyError:
-        pass
-    if key == "controller.lqr.q":
-        from ..control.design import DEFAULT_Q
-
-        return list(DEFAULT_Q)
-    if key == "controller.lqr.r":
-        from ..control.design import default_r
-
-        return list(default_r(base.vehicle))
+        given = None
+    if isinstance(given, list | tuple):
+        return [float(v) for v in given]
+    value = _controller_default(base, key)
+    if isinstance(value, list | tuple):
+        return [float(v) for v in value]
+    problem = "is not in the file" if given is None else f"is {given!r}"
     raise InputError(
-        f"{base.source}: '{key}' is not in the file; give the list there to tune its entries",
+        f"{base.source}: '{key}' {problem}; give the list there to tune its entries",
         file=base.source,
         key=key,
     )
@@ -110,23 +104,9 @@ def start_value(base: Scenario, key: str) -> float:
 
 
 def _default_value(base: Scenario, key: str) -> float:
-    parts = key.split(".")
-    if len(parts) == 3 and parts[0] == "controller":
-        _, group, name = parts
-        if group in LOOPS and name in _PID_SLOTS:
-            return float(base.gains[4 * LOOPS.index(group) + _PID_SLOTS[name]])
-        if group == "position" and base.controller == "quadsim-position":
-            slot = {"kp": G_POS_KP, "kd": G_POS_KD}.get(name)
-            if slot is not None:
-                return float(base.gains[slot])
-            if name == "tilt_limit_deg":
-                return units.rad_to_deg(float(base.gains[G_TILT]))
-        if group == "cascade":
-            from ..scenario.schema import CascadeSpec
-
-            value = getattr(CascadeSpec(), name, None)
-            if isinstance(value, float):
-                return value
+    value = _controller_default(base, key)
+    if isinstance(value, float | int) and not isinstance(value, bool):
+        return float(value)
     raise InputError(
         f"{base.source}: '{key}' is not in the file and has no known default; give it a starting value there",
         file=base.source,

@@ -4,8 +4,8 @@ A scenario names the vehicle (preset or path), the model, the integrator and its
 the duration, the initial conditions (the Quad-Sim fields; degrees and RPM allowed
 where the key names the unit), the controller and its gains, the command signals per
 channel, an optional position path or trajectory, wind and disturbances. The file's
-schema is :mod:`rotorlab.scenario.schema`, the gain row :mod:`rotorlab.scenario.gains`;
-everything is SI inside.
+schema is :mod:`rotorlab.scenario.schema`; the gain row is packed by the controller's
+gains module (rotorlab.control.gains, named by its registry entry); everything is SI inside.
 """
 
 from __future__ import annotations
@@ -25,7 +25,6 @@ from ..control.registry import POSITION_CONTROLLERS, controller_entry
 from ..errors import InputError, key_error
 from ..vehicle import Vehicle
 from ..vehicle.build import PRESETS, load_vehicle, parse_vehicle
-from .gains import gain_row
 from .schema import CHANNELS, AdaptiveSpec, DisturbanceSpec, ScenarioFile, command_set
 from .signals import Constant, Signal, Table, parse_signal
 
@@ -67,7 +66,7 @@ class Scenario:
     desaturation: str = "clip"
     trajectory: Any = None  # rotorlab.scenario.trajectory spec: position, velocity, acceleration, yaw
     wind: Any = None  # rotorlab.scenario.wind spec: wind velocity in world axes
-    raw: dict[str, Any] | None = None  # the parsed file, for per-run overrides (rotorlab.batch)
+    raw: dict[str, Any] | None = None  # the parsed file, for per-run overrides (rotorlab.sim.batch)
     base_dir: str = "."
 
     @property
@@ -314,7 +313,7 @@ def parse_scenario(data: dict[str, Any], source: str, base_dir: Path | None = No
         controller=ctrl.type,
         actuation=actuation,
         ctrl_every=ctrl_every,
-        gains=gain_row(ctrl, vehicle, source, spec.model),
+        gains=entry.gains_module().pack(ctrl, vehicle, source, spec.model),
         command_set=cset,
         commands=commands,
         commanded=commanded,

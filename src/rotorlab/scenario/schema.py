@@ -10,11 +10,11 @@ from __future__ import annotations
 import math
 from typing import Any, Literal
 
-from pydantic import Field, field_validator, model_validator
+from pydantic import BaseModel, Field, create_model, field_validator, model_validator
 
 from .. import units
 from ..config import StrictModel
-from ..control.registry import CONTROLLER_NAMES, controller_entry
+from ..control.registry import CONTROLLER_NAMES, CONTROLLERS, controller_entry
 from ..dynamics.registry import MODEL_NAMES
 
 # ----------------------------------------------------------------- channels and units
@@ -58,81 +58,16 @@ def command_set(controller: str, actuation: str) -> str:
 # ----------------------------------------------------------------- schema
 
 
-class LoopGains(StrictModel):
-    """Gains of one loop; a gain left out takes the controller's default (Quad-Sim: the
-    kit's; canal-pd: ki 0, integrator limit 1, and kp, kd required)."""
+class _ControllerCommon(StrictModel):
+    """The keys of [controller] that every controller takes; the rest are the tables of
+    the controllers' gains modules (rotorlab.control.gains), see :data:`ControllerSpec`."""
 
-    kp: float | None = Field(default=None, ge=0)
-    ki: float | None = Field(default=None, ge=0)
-    kd: float | None = Field(default=None, ge=0)
-    integrator_limit: float | None = Field(default=None, ge=0)
-
-
-class PositionGains(StrictModel):
-    kp: float = Field(default=0.32, ge=0)
-    kd: float = Field(default=0.1, ge=0)
-    tilt_limit_deg: float = Field(default=12.0, gt=0, lt=90)
-
-
-#: a gain per axis, or one number for all three
-Vec3 = float | tuple[float, float, float]
-
-
-class LqrSpec(StrictModel):
-    """Diagonal LQR weights: q of [x y z phi theta psi vx vy vz p q r], r of U1..U4."""
-
-    q: tuple[float, float, float, float, float, float, float, float, float, float, float, float] | None = None
-    r: tuple[float, float, float, float] | None = None
-
-    @field_validator("q", "r")
-    @classmethod
-    def _positive(cls, v):
-        if v is not None and not all(math.isfinite(x) and x > 0 for x in v):
-            raise ValueError("positive finite weights")
-        return v
-
-
-class Se3Spec(StrictModel):
-    """Gains of the geometric controller; per axis or one number. Defaults scale with the
-    vehicle: kx = 6 m, kv = 4 m [N/m, N s/m], kR = 60 J_ii, kW = 12 J_ii."""
-
-    kx: Vec3 | None = None
-    kv: Vec3 | None = None
-    kR: Vec3 | None = None
-    kW: Vec3 | None = None
-
-
-class CascadeSpec(StrictModel):
-    position_kp_xy: float = Field(default=1.0, gt=0)
-    position_kp_z: float = Field(default=1.5, gt=0)
-    velocity_kp_xy: float = Field(default=3.0, gt=0)
-    velocity_ki_xy: float = Field(default=0.5, ge=0)
-    velocity_kp_z: float = Field(default=4.0, gt=0)
-    velocity_ki_z: float = Field(default=1.0, ge=0)
-    max_speed_xy_m_s: float = Field(default=3.0, gt=0)
-    max_speed_z_m_s: float = Field(default=2.0, gt=0)
-    max_accel_xy_m_s2: float = Field(default=5.0, gt=0)
-    max_tilt_deg: float = Field(default=30.0, gt=0, lt=90)
-    attitude_kp: tuple[float, float, float] = (6.0, 6.0, 3.0)
-    rate_kp: tuple[float, float, float] = (20.0, 20.0, 10.0)
-    max_rate_deg_s: tuple[float, float, float] = (200.0, 200.0, 100.0)
-
-
-class ControllerSpec(StrictModel):
     type: Literal[CONTROLLER_NAMES] = "none"  # the registry (rotorlab.control.registry)
     actuation: Literal["throttle", "speed", "wrench"] | None = None
     rate_hz: float | None = Field(default=None, gt=0)
-    hover: float | Literal["auto"] = "auto"
-    # None: attitude priority for the wrench-output position controllers, clipping otherwise
+    # None: the registry's default of the controller (attitude priority for the wrench-output
+    # position controllers, clipping otherwise)
     desaturation: Literal["clip", "attitude-priority"] | None = None
-    roll: LoopGains | None = None
-    pitch: LoopGains | None = None
-    yaw: LoopGains | None = None
-    altitude: LoopGains | None = None
-    position: PositionGains | None = None
-    lqr: LqrSpec | None = None
-    se3: Se3Spec | None = None
-    cascade: CascadeSpec | None = None
 
     @model_validator(mode="after")
     def _consistent(self):
@@ -140,19 +75,39 @@ class ControllerSpec(StrictModel):
             raise ValueError(
                 f"no 'actuation' with controller '{self.type}' (it drives the motors itself)"
             )
-        if self.type == "canal-pd":
-            missing = [k for k in ("roll", "pitch", "yaw", "altitude") if getattr(self, k) is None]
-            if missing:
-                raise ValueError(
-                    "gains for every loop of canal-pd (the paper gives none): missing "
-                    + ", ".join(missing)
-                )
-        if self.position is not None and self.type != "quadsim-position":
-            raise ValueError("[controller.position] only with type = 'quadsim-position'")
-        for name in ("lqr", "se3", "cascade"):
-            if getattr(self, name) is not None and self.type != name:
-                raise ValueError(f"[controller.{name}] only with type = '{name}'")
+        gains = controller_entry(self.type).gains_module()
+        check = getattr(gains, "check", None)
+        if check is not None:
+            check(self)
+        for name, owners in _TABLE_OWNERS.items():
+            if name in self.model_fields_set and self.type not in owners:
+                label = f"[controller.{name}]" if isinstance(getattr(self, name), BaseModel) else f"'{name}'"
+                quoted = [f"'{o}'" for o in owners]
+                choices = quoted[0] if len(quoted) == 1 else ", ".join(quoted[:-1]) + " or " + quoted[-1]
+                raise ValueError(f"{label} only with type = {choices}")
         return self
+
+
+def _controller_tables() -> tuple[dict[str, tuple[Any, Any]], dict[str, tuple[str, ...]]]:
+    """Every controller's [controller] keys (pydantic field definitions, in registry
+    order) and, per key, the controllers that take it."""
+    fields: dict[str, tuple[Any, Any]] = {}
+    owners: dict[str, list[str]] = {}
+    for entry in CONTROLLERS.values():
+        for name, definition in entry.gains_module().TABLES.items():
+            if name in _ControllerCommon.model_fields:
+                raise TypeError(f"{entry.gains}: '{name}' is a key every controller takes")
+            if fields.setdefault(name, definition) != definition:
+                raise TypeError(f"{entry.gains}: '{name}' declared otherwise by {', '.join(owners[name])}")
+            owners.setdefault(name, []).append(entry.name)
+    return fields, {k: tuple(v) for k, v in owners.items()}
+
+
+_TABLE_FIELDS, _TABLE_OWNERS = _controller_tables()
+
+#: the [controller] table: the common keys and every controller's gain tables (a table
+#: given with a controller that does not take it is an error)
+ControllerSpec = create_model("ControllerSpec", __base__=_ControllerCommon, **_TABLE_FIELDS)
 
 
 class AdaptiveSpec(StrictModel):

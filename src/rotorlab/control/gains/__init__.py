@@ -1,0 +1,26 @@
+"""The gains of each controller: one plain-Python module per controller (no numba), named
+by its registry entry (rotorlab.control.registry, ``ControllerEntry.gains``).
+
+A gains module declares, for the scenario file and the kernel:
+
+- ``TABLES``: the keys of ``[controller]`` it accepts beyond the common ones (type,
+  actuation, rate_hz, desaturation), each as pydantic's field definition ``(annotation,
+  default)``; the scenario schema (rotorlab.scenario.schema.ControllerSpec) is built from
+  every module's TABLES, and a key given with a controller whose TABLES lack it is an
+  error. Modules that share a key declare it with the same definition (common.py);
+- ``pack(spec, vehicle, file, model) -> (NG,)``: the validated [controller] table as the
+  kernel's gain row (rotorlab.layout.G_*), defaults filled in; a gain neither given nor
+  defaulted is an InputError naming its key in ``file``;
+- ``used_integrators(gains) -> list[int]``: the loop integrators (rows of INTEG) that carry
+  dynamics with that gain row (closed-loop analysis);
+
+and optionally:
+
+- ``check(spec)``: a further check of the [controller] table (ValueError, message naming
+  the keys at fault);
+- ``tuning(commanded, gains) -> list[str]``: the dotted keys tuned by default, given the
+  names of the commanded reference channels (rotorlab.analysis.tune_parameters); without
+  it the user names the keys;
+- ``start_value(key, gains, vehicle)``: the value a key under [controller] (``"roll.kp"``,
+  ``"lqr.q"``) takes when the file leaves it out (a number, a list, or None: unknown).
+"""

@@ -1,0 +1,61 @@
+"""Gains of Canal's torque-form PD (rotorlab.control.canal_pd).
+
+[controller.roll], .pitch, .yaw, .altitude: kp and kd required (the paper gives none),
+ki 0 and integrator_limit 1 unless given; ``hover``: the hover rotor speed Omega_0
+[rad/s] or "auto" (the vehicle's).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ...layout import G_HOVER, NG
+from .common import (
+    HOVER_KEY,
+    LOOP_TABLES,
+    LOOPS,
+    LoopGains,
+    loop_integrators,
+    loop_start_value,
+    loop_tuning,
+    pack_loops,
+)
+
+if TYPE_CHECKING:
+    from ...vehicle import Vehicle
+
+TABLES: dict[str, tuple[Any, Any]] = {**HOVER_KEY, **LOOP_TABLES}
+
+CANAL_DEFAULTS = LoopGains(ki=0.0, integrator_limit=1.0)
+
+
+def check(spec: Any) -> None:
+    """Every loop's table given."""
+    missing = [k for k in LOOPS if getattr(spec, k) is None]
+    if missing:
+        raise ValueError(
+            "gains for every loop of canal-pd (the paper gives none): missing " + ", ".join(missing)
+        )
+
+
+def pack(spec: Any, vehicle: Vehicle, file: str, model: str = "body") -> np.ndarray:
+    """The gain row (NG,) of a validated [controller] table."""
+    g = np.zeros(NG)
+    pack_loops(spec, file, dict.fromkeys(LOOPS, CANAL_DEFAULTS), g)
+    g[G_HOVER] = vehicle.hover_speed_rad_s if spec.hover == "auto" else spec.hover
+    return g
+
+
+def used_integrators(gains: np.ndarray) -> list[int]:
+    return loop_integrators(gains)
+
+
+def tuning(commanded: set[str], gains: np.ndarray) -> list[str]:
+    """kp, ki, kd of the loops whose channel is commanded (non-zero gains only)."""
+    return loop_tuning(commanded, gains)
+
+
+def start_value(key: str, gains: np.ndarray, vehicle: Vehicle) -> float | None:
+    return loop_start_value(key, gains)

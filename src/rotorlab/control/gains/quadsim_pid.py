@@ -1,0 +1,71 @@
+"""Gains of the Quad-Sim kit's attitude/altitude PID (rotorlab.control.quadsim_pid).
+
+[controller.roll], .pitch, .yaw, .altitude: kp, ki, kd, integrator_limit, each defaulting
+to the kit's (:data:`QUADSIM_GAINS`); ``hover``: the hover throttle offset [%] or "auto"
+(the vehicle's, from its throttle-to-RPM fit).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ...errors import key_error
+from ...layout import G_HOVER, NG
+from .common import (
+    HOVER_KEY,
+    LOOP_TABLES,
+    LoopGains,
+    loop_integrators,
+    loop_start_value,
+    loop_tuning,
+    pack_loops,
+)
+
+if TYPE_CHECKING:
+    from ...vehicle import Vehicle
+
+TABLES: dict[str, tuple[Any, Any]] = {**HOVER_KEY, **LOOP_TABLES}
+
+# Quad-Sim kit (MODEL.md appendix A): outputs in % throttle, integrators limited to +-1
+QUADSIM_GAINS = {
+    "roll": LoopGains(kp=2.0, ki=1.1, kd=1.2, integrator_limit=1.0),
+    "pitch": LoopGains(kp=2.0, ki=1.1, kd=1.2, integrator_limit=1.0),
+    "yaw": LoopGains(kp=4.0, ki=0.5, kd=3.5, integrator_limit=1.0),
+    "altitude": LoopGains(kp=2.0, ki=1.1, kd=3.3, integrator_limit=1.0),
+}
+
+
+def pack_pid(spec: Any, vehicle: Vehicle, file: str, g: np.ndarray) -> None:
+    """The kit's four loops and the hover throttle offset into the gain row g."""
+    pack_loops(spec, file, QUADSIM_GAINS, g)
+    if spec.hover == "auto":
+        if not vehicle.has_throttle_map:
+            raise key_error(
+                file, "controller.type", spec.type,
+                "a vehicle with a throttle-to-RPM fit (the Quad-Sim PID outputs % throttle)",
+            )  # fmt: skip
+        g[G_HOVER] = vehicle.hover_throttle_pct
+    else:
+        g[G_HOVER] = spec.hover
+
+
+def pack(spec: Any, vehicle: Vehicle, file: str, model: str = "body") -> np.ndarray:
+    """The gain row (NG,) of a validated [controller] table."""
+    g = np.zeros(NG)
+    pack_pid(spec, vehicle, file, g)
+    return g
+
+
+def used_integrators(gains: np.ndarray) -> list[int]:
+    return loop_integrators(gains)
+
+
+def tuning(commanded: set[str], gains: np.ndarray) -> list[str]:
+    """kp, ki, kd of the loops whose channel is commanded (non-zero gains only)."""
+    return loop_tuning(commanded, gains)
+
+
+def start_value(key: str, gains: np.ndarray, vehicle: Vehicle) -> float | None:
+    return loop_start_value(key, gains)

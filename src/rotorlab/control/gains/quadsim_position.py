@@ -1,0 +1,60 @@
+"""Gains of the Quad-Sim position loop over the kit's PID (rotorlab.control.quadsim_position).
+
+The PID's tables (rotorlab.control.gains.quadsim_pid) and [controller.position]: kp
+[rad/m], kd [rad/(m/s)], tilt_limit_deg.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from pydantic import Field
+
+from ... import units
+from ...config import StrictModel
+from ...layout import G_POS_KD, G_POS_KP, G_TILT, NG
+from . import quadsim_pid
+from .common import loop_tuning
+
+if TYPE_CHECKING:
+    from ...vehicle import Vehicle
+
+
+class PositionGains(StrictModel):
+    kp: float = Field(default=0.32, ge=0)
+    kd: float = Field(default=0.1, ge=0)
+    tilt_limit_deg: float = Field(default=12.0, gt=0, lt=90)
+
+
+TABLES: dict[str, tuple[Any, Any]] = {**quadsim_pid.TABLES, "position": (PositionGains | None, None)}
+
+
+def pack(spec: Any, vehicle: Vehicle, file: str, model: str = "body") -> np.ndarray:
+    """The gain row (NG,) of a validated [controller] table."""
+    g = np.zeros(NG)
+    quadsim_pid.pack_pid(spec, vehicle, file, g)
+    pos = spec.position or PositionGains()
+    g[G_POS_KP] = pos.kp
+    g[G_POS_KD] = pos.kd
+    g[G_TILT] = units.deg_to_rad(pos.tilt_limit_deg)
+    return g
+
+
+used_integrators = quadsim_pid.used_integrators
+
+
+def tuning(commanded: set[str], gains: np.ndarray) -> list[str]:
+    """The position loop's kp, kd, then the PID loops whose channel is commanded (roll and
+    pitch too when x or y is)."""
+    also = ("roll", "pitch") if commanded & {"x", "y"} else ()
+    return ["controller.position.kp", "controller.position.kd"] + loop_tuning(commanded, gains, also)
+
+
+def start_value(key: str, gains: np.ndarray, vehicle: Vehicle) -> float | None:
+    slot = {"position.kp": G_POS_KP, "position.kd": G_POS_KD}.get(key)
+    if slot is not None:
+        return float(gains[slot])
+    if key == "position.tilt_limit_deg":
+        return units.rad_to_deg(float(gains[G_TILT]))
+    return quadsim_pid.start_value(key, gains, vehicle)
