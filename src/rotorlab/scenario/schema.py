@@ -7,7 +7,6 @@ the four reference channels of each command set with the key units they accept.
 
 from __future__ import annotations
 
-import math
 from typing import Any, Literal
 
 from pydantic import BaseModel, Field, create_model, field_validator, model_validator
@@ -157,11 +156,6 @@ class InitialSpec(StrictModel):
         ]
         if sum(given) > 1:
             raise ValueError("only one of rotor_speed, rotor_speed_rpm and rotor_speed_rad_s")
-        for key, val in self:
-            vals = val if isinstance(val, tuple) else (val,)
-            for v in vals:
-                if isinstance(v, float) and not math.isfinite(v):
-                    raise ValueError(f"a finite number for {key}")
         for key in ("rotor_speed_rpm", "rotor_speed_rad_s"):
             if any(s < 0 for s in getattr(self, key) or ()):
                 raise ValueError(f"non-negative rotor speeds in {key}")
@@ -239,11 +233,4 @@ class ScenarioFile(StrictModel):
     def _model(cls, v):
         if v not in MODEL_NAMES:
             raise ValueError("one of " + ", ".join(MODEL_NAMES))
-        return v
-
-    @field_validator("dt_s", "duration_s")
-    @classmethod
-    def _finite(cls, v):
-        if not math.isfinite(v):
-            raise ValueError("a finite positive number of seconds")
         return v
