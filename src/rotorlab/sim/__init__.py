@@ -1,5 +1,7 @@
 """The simulator: kernels generated per flight shape, packing, simulate and batches.
 
-Only this package knows the kernel's array offsets and how a flight is laid out in
-blocks of vehicles.
+This package lays a flight out in blocks of vehicles and runs it; the array offsets it
+packs by are rotorlab.layout's, shared with the compiled models and controllers (and
+with the vehicle's parameter row and the controllers' gains modules), never held by a
+Vehicle or a Scenario.
 """
