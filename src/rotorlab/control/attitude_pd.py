@@ -14,7 +14,7 @@ from __future__ import annotations
 from ..dynamics.jit import block_jit
 from ..dynamics.trig import sincos
 from ..layout import C_P, C_PHI, C_PSI, C_Q, C_R, C_THETA, C_Z, G_APD_KD, G_APD_KP, G_APD_Z, P_G, P_J, P_MASS
-from .pid import world_velocity, wrap_angle
+from .pid import world_z_velocity, wrap_angle
 
 
 @block_jit
@@ -24,7 +24,7 @@ def update(C, REF, G, INTEG, INTEG_NEW, P, dt, REQ, ATT):
     for j in range(C.shape[1]):
         _, cf = sincos(C[C_PHI, j])
         _, ct = sincos(C[C_THETA, j])
-        zdot = world_velocity(C, j)[2]
+        zdot = world_z_velocity(C, j)
         cos_tilt = max(cf * ct, 0.2)
         weight = P[P_MASS, j] * P[P_G, j] / cos_tilt
         REQ[0, j] = max(weight + G[G_APD_Z, j] * (REF[3, j] - C[C_Z, j]) - G[G_APD_Z + 1, j] * zdot, 0.0)

@@ -66,6 +66,15 @@ _ROLL, _PITCH, _YAW, _ALT = (G_LOOP + 4 * loop for loop in range(4))
 
 
 @inline
+def world_z_velocity(C, j):
+    """z_dot [m/s] (world) of lane j: the third row of R times the body velocity (the same
+    operations as :func:`world_velocity`, without psi's sincos)."""
+    sf, cf = sincos(C[C_PHI, j])
+    st, ct = sincos(C[C_THETA, j])
+    return -st * C[C_U, j] + ct * sf * C[C_V, j] + ct * cf * C[C_W, j]
+
+
+@inline
 def pid_loop(error, measured_rate, kp, ki, kd, lim, integral, dt):
     """One PID loop: (kp e + ki int(e) - kd rate, the new integral), the integral of the
     error [rad s or m s] advanced by e dt and clamped to +-lim (anti-windup); dt the
@@ -105,7 +114,7 @@ def attitude_altitude_loops(C, ref_phi, ref_theta, ref_psi, ref_z, G, INTEG, INT
     phi*, theta*, psi* [rad], z* [m]; C the canonical measured state; G (NG, L) gains
     (per loop kp, ki, kd, integrator limit); INTEG (4, L) the loop integrals, and
     INTEG_NEW (4, L) where their advanced values go."""
-    zdot = world_velocity(C, j)[2]
+    zdot = world_z_velocity(C, j)
     o_roll, i_roll = pid_loop(
         ref_phi - C[C_PHI, j], C[C_P, j], G[_ROLL + G_KP, j], G[_ROLL + G_KI, j], G[_ROLL + G_KD, j],
         G[_ROLL + G_ILIM, j], INTEG[0, j], dt,

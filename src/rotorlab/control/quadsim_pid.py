@@ -10,7 +10,15 @@ from __future__ import annotations
 from ..dynamics.common import inline
 from ..dynamics.jit import block_jit
 from ..layout import C_P, C_PHI, C_PSI, C_Q, C_R, C_THETA, C_Z, G_HOVER, P_THRMIX
-from .pid import altitude_gains, pid_loop, pitch_gains, roll_gains, world_velocity, wrap_angle, yaw_gains
+from .pid import (
+    altitude_gains,
+    pid_loop,
+    pitch_gains,
+    roll_gains,
+    world_z_velocity,
+    wrap_angle,
+    yaw_gains,
+)
 
 
 @inline
@@ -31,7 +39,7 @@ def track(C, ATT, G, INTEG, INTEG_NEW, P, dt, REQ):
     for j in range(C.shape[1]):
         # the four loops are called here, in the lane loop itself: behind one more inlined
         # function the loop no longer vectorises
-        zdot = world_velocity(C, j)[2]
+        zdot = world_z_velocity(C, j)
         kp, ki, kd, lim = roll_gains(G, j)
         o_roll, i_roll = pid_loop(ATT[0, j] - C[C_PHI, j], C[C_P, j], kp, ki, kd, lim, INTEG[0, j], dt)
         kp, ki, kd, lim = pitch_gains(G, j)
