@@ -17,7 +17,7 @@ import numpy as np
 def euler_rotation_entries(phi: float, theta: float, psi: float):
     """The nine entries of R (row-major tuple) for ZYX Euler angles in radians.
 
-    Tuple form so that the compiled dynamics allocate nothing per call.
+    A tuple, complex-safe (complex-step differentiation of the initial state).
     """
     cf, sf = np.cos(phi), np.sin(phi)
     ct, st = np.cos(theta), np.sin(theta)

@@ -12,7 +12,20 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ..layout import D_TORQUE_B, P_ARM, P_DRAG, P_INV_TAU, P_J, P_JINV, P_JTP, P_MIX, P_SPIN, S_ATT, S_ROTOR
+from ..layout import (
+    D_TORQUE_B,
+    P_ARM,
+    P_DRAG,
+    P_INV_TAU,
+    P_J,
+    P_JINV,
+    P_JTP,
+    P_MIX,
+    P_SPIN,
+    S_ATT,
+    S_RATE,
+    S_ROTOR,
+)
 from .trig import sincos
 
 inline = njit(cache=True, inline="always")
@@ -126,3 +139,18 @@ def euler_kinematics(sf, cf, st, ct, wx, wy, wz, j, OUT):
     OUT[S_ATT + 1, j] = cf * wy - sf * wz
     OUT[S_ATT + 2, j] = (sf * wy + cf * wz) * inv_ct
     OUT[S_ATT + 3, j] = 0.0 * wx
+
+
+@inline
+def body_rotation_and_motors(X, U, P, D, j, OUT):
+    """Body rates and motors of lane j into OUT: omega_b_dot = J^-1 (tau - omega_b x J omega_b)
+    with the rotor, gyroscopic, drag and disturbance torques, and the motor lag (the second
+    lane loop of every model with body rates)."""
+    wx, wy, wz = X[S_RATE, j], X[S_RATE + 1, j], X[S_RATE + 2, j]
+    U1, U2, U3, U4, obar = rotor_wrench(X, P, j)
+    tx, ty, tz = body_torque(wx, wy, wz, U2, U3, U4, obar, P, D, j)
+    a0, a1, a2 = rate_dot(wx, wy, wz, tx, ty, tz, P, j)
+    OUT[S_RATE, j] = a0
+    OUT[S_RATE + 1, j] = a1
+    OUT[S_RATE + 2, j] = a2
+    motor_lag(X, U, P, j, OUT)

@@ -33,6 +33,7 @@ from ..layout import (
     STATUS_DIVERGED,
     STATUS_SINGULAR,
 )
+from ..rotation import euler_rotation_entries, euler_to_quaternion
 from .common import inline, quaternion_entries, rotation_entries
 from .trig import sincos
 
@@ -132,19 +133,6 @@ def status_lanes(X, ST, euler):
         ST[j] = STATUS_DIVERGED if probe != 0.0 else st
 
 
-def euler_to_quaternion(phi, theta, psi) -> np.ndarray:
-    """Scalar-first unit quaternion (4,) of ZYX Euler angles [rad], q0 >= 0 (complex-safe)."""
-    cf, sf = np.cos(phi / 2), np.sin(phi / 2)
-    ct, st = np.cos(theta / 2), np.sin(theta / 2)
-    cp, sp = np.cos(psi / 2), np.sin(psi / 2)
-    q0 = cf * ct * cp + sf * st * sp
-    q1 = sf * ct * cp - cf * st * sp
-    q2 = cf * st * cp + sf * ct * sp
-    q3 = cf * ct * sp - sf * st * cp
-    sign = 1.0 if np.real(q0) >= 0.0 else -1.0
-    return np.array((sign * q0, sign * q1, sign * q2, sign * q3))
-
-
 def from_canonical(c: np.ndarray, rotor_speeds: np.ndarray, *, quaternion: bool, world_velocity: bool,
                    euler_rates: bool) -> np.ndarray:  # fmt: skip
     """A model's state row (NX,) from a canonical state (NC,) and rotor speeds (4,) [rad/s].
@@ -162,11 +150,7 @@ def from_canonical(c: np.ndarray, rotor_speeds: np.ndarray, *, quaternion: bool,
         x[S_ATT : S_ATT + 3] = (phi, theta, psi)
     u, v, w = c[6], c[7], c[8]
     if world_velocity:
-        cf, sf, ct, st = np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta)
-        cp, sp = np.cos(psi), np.sin(psi)
-        r00, r01, r02 = cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf
-        r10, r11, r12 = sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf
-        r20, r21, r22 = -st, ct * sf, ct * cf
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = euler_rotation_entries(phi, theta, psi)
         x[S_VEL] = r00 * u + r01 * v + r02 * w
         x[S_VEL + 1] = r10 * u + r11 * v + r12 * w
         x[S_VEL + 2] = r20 * u + r21 * v + r22 * w

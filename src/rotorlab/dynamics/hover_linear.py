@@ -9,10 +9,10 @@ plus the drag of lecture eq 52 (corrected) and disturbances taken in world axes
 from __future__ import annotations
 
 from ..layout import D_FORCE_B, D_FORCE_W, D_WIND_W, P_DRAG, P_G, P_INV_MASS, S_ATT, S_POS, S_VEL
-from .common import motor_lag, rotor_wrench
+from .common import rotor_wrench
 from .coordinates import canonical_lanes, project_lanes, status_lanes
 from .jit import block_jit
-from .simplified import euler_acceleration
+from .simplified import euler_rotation_and_motors
 
 
 @block_jit
@@ -33,9 +33,7 @@ def derivative(X, U, P, D, OUT):
         OUT[S_VEL + 1, j] = -g * X[S_ATT, j] + (dgy + D[D_FORCE_W + 1, j] + D[D_FORCE_B + 1, j]) * inv_m
         OUT[S_VEL + 2, j] = -g + (U1 + dgz + D[D_FORCE_W + 2, j] + D[D_FORCE_B + 2, j]) * inv_m
     for j in range(X.shape[1]):  # a second lane loop: see rotorlab.dynamics.jit
-        U1, U2, U3, U4, _ = rotor_wrench(X, P, j)
-        euler_acceleration(X, U2, U3, U4, P, D, j, OUT)
-        motor_lag(X, U, P, j, OUT)
+        euler_rotation_and_motors(X, U, P, D, j, OUT)
 
 
 @block_jit

@@ -8,12 +8,10 @@ from __future__ import annotations
 
 from ..layout import D_FORCE_B, D_FORCE_W, D_WIND_W, P_DRAG, P_G, P_INV_MASS, S_POS, S_RATE, S_VEL
 from .common import (
-    body_torque,
+    body_rotation_and_motors,
     euler_kinematics,
     euler_trig,
     inline,
-    motor_lag,
-    rate_dot,
     rotation_entries,
     rotor_wrench,
 )
@@ -51,14 +49,7 @@ def derivative(X, U, P, D, OUT):
         translation_world(X, r00, r01, r02, r10, r11, r12, r20, r21, r22, U1, P, D, j, OUT)
         euler_kinematics(sf, cf, st, ct, wx, wy, wz, j, OUT)
     for j in range(X.shape[1]):  # a second lane loop: see rotorlab.dynamics.jit
-        wx, wy, wz = X[S_RATE, j], X[S_RATE + 1, j], X[S_RATE + 2, j]
-        U1, U2, U3, U4, obar = rotor_wrench(X, P, j)
-        tx, ty, tz = body_torque(wx, wy, wz, U2, U3, U4, obar, P, D, j)
-        a0, a1, a2 = rate_dot(wx, wy, wz, tx, ty, tz, P, j)
-        OUT[S_RATE, j] = a0
-        OUT[S_RATE + 1, j] = a1
-        OUT[S_RATE + 2, j] = a2
-        motor_lag(X, U, P, j, OUT)
+        body_rotation_and_motors(X, U, P, D, j, OUT)
 
 
 @block_jit

@@ -19,7 +19,11 @@ from ..layout import (
     S_RATE,
     S_VEL,
 )
-from .common import body_torque, motor_lag, quaternion_entries, rate_dot, rotor_wrench
+from .common import (
+    body_rotation_and_motors,
+    quaternion_entries,
+    rotor_wrench,
+)
 from .coordinates import canonical_lanes, project_lanes, status_lanes
 from .jit import block_jit
 
@@ -55,14 +59,7 @@ def derivative(X, U, P, D, OUT):
         OUT[S_VEL + 1, j] = fby * inv_m - (wz * u - wx * w)
         OUT[S_VEL + 2, j] = fbz * inv_m - (wx * v - wy * u)
     for j in range(X.shape[1]):  # a second lane loop: see rotorlab.dynamics.jit
-        wx, wy, wz = X[S_RATE, j], X[S_RATE + 1, j], X[S_RATE + 2, j]
-        U1, U2, U3, U4, obar = rotor_wrench(X, P, j)
-        tx, ty, tz = body_torque(wx, wy, wz, U2, U3, U4, obar, P, D, j)
-        a0, a1, a2 = rate_dot(wx, wy, wz, tx, ty, tz, P, j)
-        OUT[S_RATE, j] = a0
-        OUT[S_RATE + 1, j] = a1
-        OUT[S_RATE + 2, j] = a2
-        motor_lag(X, U, P, j, OUT)
+        body_rotation_and_motors(X, U, P, D, j, OUT)
 
 
 @block_jit

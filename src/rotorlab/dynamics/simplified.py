@@ -33,6 +33,15 @@ def euler_acceleration(X, U2, U3, U4, P, D, j, OUT):
     OUT[S_RATE + 2, j] = a2
 
 
+@inline
+def euler_rotation_and_motors(X, U, P, D, j, OUT):
+    """Euler accelerations and motors of lane j into OUT (the second lane loop of the models
+    with Euler rates)."""
+    U1, U2, U3, U4, _ = rotor_wrench(X, P, j)
+    euler_acceleration(X, U2, U3, U4, P, D, j, OUT)
+    motor_lag(X, U, P, j, OUT)
+
+
 @block_jit
 def derivative(X, U, P, D, OUT):
     """dX/dt of a block (arguments as rotorlab.dynamics.body.derivative)."""
@@ -42,9 +51,7 @@ def derivative(X, U, P, D, OUT):
         U1, U2, U3, U4, _ = rotor_wrench(X, P, j)
         translation_world(X, r00, r01, r02, r10, r11, r12, r20, r21, r22, U1, P, D, j, OUT)
     for j in range(X.shape[1]):  # a second lane loop: see rotorlab.dynamics.jit
-        U1, U2, U3, U4, _ = rotor_wrench(X, P, j)
-        euler_acceleration(X, U2, U3, U4, P, D, j, OUT)
-        motor_lag(X, U, P, j, OUT)
+        euler_rotation_and_motors(X, U, P, D, j, OUT)
 
 
 @block_jit
