@@ -1,4 +1,4 @@
-"""Inertia from components: MODEL.md section 6 and oracle 8.10."""
+"""Inertia from components: docs/model.md section 6 and oracle 8.10."""
 
 from __future__ import annotations
 
@@ -23,7 +23,7 @@ from rotorlab.vehicle.inertia import (
     total_mass,
 )
 
-# Quad-Sim components, MODEL.md appendix A.
+# Quad-Sim components, docs/model.md appendix A.
 MOTOR = MotorPart(mass_kg=0.073, radius_m=0.0140335, height_m=0.03175, distance_m=0.22225)
 ESC = EscPart(mass_kg=0.03, width_m=0.0254, length_m=0.05715, distance_m=0.08255)
 HUB = HubPart(mass_kg=0.431, radius_m=0.056388, height_m=0.0428625)
@@ -144,7 +144,7 @@ def test_report_holds_both_and_a_breakdown():
 
 
 def test_breakdown_figures():
-    """Each component against a hand computation from MODEL.md section 6."""
+    """Each component against a hand computation from docs/model.md section 6."""
     parts = component_inertias(*PARTS)
     m, r, h, d = 0.073, 0.0140335, 0.03175, 0.22225
     np.testing.assert_allclose(

@@ -1,4 +1,4 @@
-"""Allocation (mixer) matrices against their sources, written out by hand (MODEL.md section 4)."""
+"""Allocation (mixer) matrices against their sources, written out by hand (docs/model.md section 4)."""
 
 from __future__ import annotations
 
@@ -124,7 +124,7 @@ def test_canal_through_the_frd_adapter_is_canal_eq5_9():
     for r in range(4):
         for c in range(4):
             assert A[r, c] == pytest.approx(expected[r][c], rel=1e-12, abs=1e-18), (r, c)
-    # every torque sign is the opposite of Okten eq 4 for the same numbering (MODEL.md)
+    # every torque sign is the opposite of Okten eq 4 for the same numbering (docs/model.md)
     okten = load_vehicle("quadsim-plus").mixer
     np.testing.assert_allclose(A[1:], -okten[1:], rtol=1e-12, atol=1e-18)
     np.testing.assert_allclose(A[0], okten[0], rtol=1e-12)

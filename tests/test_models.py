@@ -1,4 +1,4 @@
-"""The model family against the equations of MODEL.md sections 2-4, written out by hand."""
+"""The model family against the equations of docs/model.md sections 2-4, written out by hand."""
 
 from __future__ import annotations
 

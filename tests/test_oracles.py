@@ -1,4 +1,4 @@
-"""Every oracle of MODEL.md section 8 passes (what `rotorlab validate` prints)."""
+"""Every oracle of docs/model.md section 8 passes (what `rotorlab validate` prints)."""
 
 from __future__ import annotations
 
@@ -22,7 +22,7 @@ from rotorlab.vehicle.build import load_vehicle
 
 #: The tolerance of every oracle, pinned here as a literal (copied from the reference in
 #: src/rotorlab/validation/, with the error measured when it was pinned), so that loosening
-#: a tolerance there makes these tests fail. Oracle function: (MODEL.md section 8 item,
+#: a tolerance there makes these tests fail. Oracle function: (docs/model.md section 8 item,
 #: result name, tolerance).
 PINNED: dict = {
     # 1. hover drift [m]; measured 1.2e-10

@@ -1,4 +1,4 @@
-"""The attitude convention (MODEL.md section 1): R = Rz(psi) Ry(theta) Rx(phi), z up."""
+"""The attitude convention (docs/model.md section 1): R = Rz(psi) Ry(theta) Rx(phi), z up."""
 
 from __future__ import annotations
 

@@ -345,7 +345,7 @@ def _loop(g: np.ndarray, loop: int) -> list[float]:
 
 
 def test_quadsim_default_gains() -> None:
-    """MODEL.md appendix A: the kit's PID gains, integrators limited to +-1."""
+    """docs/model.md appendix A: the kit's PID gains, integrators limited to +-1."""
     g = sc(controller=pid()).gains
     assert g.shape == (NG,)
     assert _loop(g, 0) == [2.0, 1.1, 1.2, 1.0]  # roll

@@ -1,4 +1,4 @@
-"""The one attitude convention of rotorlab (MODEL.md section 1).
+"""The one attitude convention of rotorlab (docs/model.md section 1).
 
 World frame z up, body frame x forward / y left / z up. ZYX Euler angles
 (phi roll, theta pitch, psi yaw), ``R = Rz(psi) Ry(theta) Rx(phi)`` maps body vectors

@@ -1,4 +1,4 @@
-"""``rotorlab validate``: every physics oracle of MODEL.md section 8, as a table."""
+"""``rotorlab validate``: every physics oracle of docs/model.md section 8, as a table."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from .common import EXIT_STOPPED, user_errors
 
 @user_errors
 def validate():
-    """Run every oracle of MODEL.md section 8; exit 0 only if all pass."""
+    """Run every oracle of docs/model.md section 8; exit 0 only if all pass."""
     from ..validation import run_all
 
     results = run_all()

@@ -27,7 +27,7 @@ def write_result_csv(result: Result, path: str | Path) -> Path:
 
 def canal16_matrix(result: Result) -> np.ndarray:
     """Canal's result matrix (R, 16): x y z yaw pitch roll, world velocities, Euler rates
-    (yaw pitch roll order), rotor speeds w1..w4 [rad/s] (MODEL.md section 7)."""
+    (yaw pitch roll order), rotor speeds w1..w4 [rad/s] (docs/model.md section 7)."""
     eul = result.euler
     rates = result.euler_rates
     return np.column_stack(

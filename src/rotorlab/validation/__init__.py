@@ -1,4 +1,4 @@
-"""The oracles of MODEL.md section 8: facts any correct implementation satisfies.
+"""The oracles of docs/model.md section 8: facts any correct implementation satisfies.
 
 Each function flies (or evaluates) something small, measures one number and compares
 it with a tolerance, returning an :class:`~rotorlab.validation.common.OracleResult`;
@@ -39,7 +39,7 @@ from .rigid_body import (
     torque_free_intermediate_axis_flips,
 )
 
-#: every oracle, in the order of MODEL.md section 8
+#: every oracle, in the order of docs/model.md section 8
 ORACLES: tuple[Callable[[], OracleResult], ...] = (
     hover_drift,
     free_fall,
@@ -64,7 +64,7 @@ ORACLES: tuple[Callable[[], OracleResult], ...] = (
 
 
 def run_all() -> list[OracleResult]:
-    """Run every oracle of MODEL.md section 8 and return their results in order.
+    """Run every oracle of docs/model.md section 8 and return their results in order.
 
     An oracle that raises (a run that stopped early, say) is reported as failed, with the
     error in its detail, so that the table is always complete.

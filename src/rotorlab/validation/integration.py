@@ -1,4 +1,4 @@
-"""Oracles 8 and 9 of MODEL.md section 8: RK4's order of accuracy and the first-order motor lag."""
+"""Oracles 8 and 9 of docs/model.md section 8: RK4's order of accuracy and the first-order motor lag."""
 
 from __future__ import annotations
 

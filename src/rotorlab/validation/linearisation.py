@@ -1,4 +1,4 @@
-"""Oracle 7 of MODEL.md section 8: the hover linearisation is lecture eq 46."""
+"""Oracle 7 of docs/model.md section 8: the hover linearisation is lecture eq 46."""
 
 from __future__ import annotations
 

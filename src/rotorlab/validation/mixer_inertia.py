@@ -1,4 +1,4 @@
-"""Oracles 6 and 10 of MODEL.md section 8: the vehicle's mixer and inertia against their sources."""
+"""Oracles 6 and 10 of docs/model.md section 8: the vehicle's mixer and inertia against their sources."""
 
 from __future__ import annotations
 
@@ -145,7 +145,7 @@ def _inertia_against(kind: str) -> OracleResult:
     worst, text = _digits_off(np.diag(J), _PUBLISHED[kind])
     return oracle_result(
         f"inertia-components-{kind}",
-        f"max |J - J_published| of the Quad-Sim components ({kind} arm formula, MODEL.md section 6) "
+        f"max |J - J_published| of the Quad-Sim components ({kind} arm formula, docs/model.md section 6) "
         f"in units of the published figure's last digit; passes when <= tolerance (rounding)",
         worst, 0.5, text + f"; off-diagonal {off_diag:.1e}",
         passed=off_diag == 0.0,

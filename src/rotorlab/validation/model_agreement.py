@@ -1,4 +1,4 @@
-"""Oracles 4 and 5 of MODEL.md section 8: the models of the family agree (exactly, or like a^2)."""
+"""Oracles 4 and 5 of docs/model.md section 8: the models of the family agree (exactly, or like a^2)."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from .common import SOURCE, OracleResult, ok_run, oracle_result
 
 
 def _quadsim_demo(model: str = "body", dt_s: float = 1e-3, duration_s: float = 10.0) -> Scenario:
-    """The Quad-Sim demo manoeuvre (MODEL.md appendix A) under the kit's PID."""
+    """The Quad-Sim demo manoeuvre (docs/model.md appendix A) under the kit's PID."""
     return parse_scenario(
         {
             "vehicle": "quadsim-plus",

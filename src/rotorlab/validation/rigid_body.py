@@ -1,4 +1,4 @@
-"""Oracles 1 to 3 of MODEL.md section 8: rigid-body facts (hover, free fall, torque-free spin)."""
+"""Oracles 1 to 3 of docs/model.md section 8: rigid-body facts (hover, free fall, torque-free spin)."""
 
 from __future__ import annotations
 

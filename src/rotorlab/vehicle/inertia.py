@@ -1,4 +1,4 @@
-"""Inertia of a '+' quadrotor from its components (MODEL.md section 6, Canal eq 24-40).
+"""Inertia of a '+' quadrotor from its components (docs/model.md section 6, Canal eq 24-40).
 
 The vehicle is split into simple solids of constant density, each placed with the
 parallel-axis theorem J = J_com + m d^2 (Canal eq 24) and summed:

@@ -28,7 +28,7 @@ if TYPE_CHECKING:
 
 TABLES: dict[str, tuple[Any, Any]] = {**HOVER_KEY, **LOOP_TABLES}
 
-# Quad-Sim kit (MODEL.md appendix A): outputs in % throttle, integrators limited to +-1
+# Quad-Sim kit (docs/model.md appendix A): outputs in % throttle, integrators limited to +-1
 QUADSIM_GAINS = {
     "roll": LoopGains(kp=2.0, ki=1.1, kd=1.2, integrator_limit=1.0),
     "pitch": LoopGains(kp=2.0, ki=1.1, kd=1.2, integrator_limit=1.0),
