@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..layout import NC, ND, NX
+from ..layout import ND, NX
 from .registry import model_entry
 
 
@@ -28,27 +28,6 @@ def state_derivative(model: str, x: np.ndarray, omega_cmd: np.ndarray, p: np.nda
     out = np.empty((NX, 1), dtype=dtype)
     model_entry(model).compiled().derivative(X, U, _column(p, float), D, out)
     return out[:, 0]
-
-
-def to_canonical(model: str, x: np.ndarray) -> np.ndarray:
-    """The canonical 12-state (x y z phi theta psi u v w p q r) of one state row."""
-    C = np.empty((NC, 1))
-    model_entry(model).compiled().to_canonical(_column(x, float), C)
-    return C[:, 0]
-
-
-def project(model: str, x: np.ndarray, p: np.ndarray) -> None:
-    """Renormalise a quaternion and apply the ground, in place on ``x`` (NX,) float64."""
-    X = _column(x, float)
-    model_entry(model).compiled().project(X, _column(p, float))
-    x[:] = X[:, 0]
-
-
-def state_status(model: str, x: np.ndarray) -> int:
-    """STATUS_OK, STATUS_DIVERGED or STATUS_SINGULAR of one state row."""
-    st = np.zeros(1, dtype=np.int64)
-    model_entry(model).compiled().status(_column(x, float), st)
-    return int(st[0])
 
 
 def actuate(actuation: str, command: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -1,13 +1,15 @@
-"""sin and cos that vectorise: the kernel's trigonometry, accurate to 1 ulp.
+"""sin and cos that vectorise: the kernel's trigonometry, within a rounding of the C library.
 
 numba's ``np.sin`` / ``np.cos`` become calls into the C library one value at a time (the
 pip build of llvmlite has no vector math library), which stops a loop over a batch of
 vehicles from running in SIMD lanes. :func:`sincos` is plain arithmetic instead:
 Cody-Waite reduction by pi/2 in three parts, then fdlibm's minimax polynomials of sin
-and cos on [-pi/4, pi/4], and the quadrant chosen by arithmetic, not branches. Measured on
-1e6 random angles in [-1e4, 1e4] rad: within 2.3e-16 absolute of the C library
-(tests/test_trig.py). Complex arguments (complex-step differentiation) use np.sin and
-np.cos, chosen when the function is compiled.
+and cos on [-pi/4, pi/4], and the quadrant chosen by arithmetic, not branches.
+
+Within 2.3e-16 absolute of the C library on 1e6 random angles in [-1e4, 1e4] rad; the
+error grows with |x| as the reduction loses bits (2.1e-15 at 1.6e6 rad; tests/test_trig.py).
+Complex arguments (complex-step differentiation) use np.sin and np.cos, chosen when the
+function is compiled.
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ PIO2_1 = 1.57079632673412561417e00
 PIO2_2 = 6.07710050650619224932e-11
 PIO2_3 = 2.02226624879595063154e-21
 TWO_OVER_PI = 6.36619772367581382433e-01
-#: |angle| [rad] below which the reduction is exact to 1 ulp (n < 2^20)
+#: |angle| [rad] up to which the error stays below 3e-15 (n < 2^20 quadrants)
 MAX_ACCURATE_RAD = 1.6e6
 
 # fdlibm __kernel_sin, __kernel_cos

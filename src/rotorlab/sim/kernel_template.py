@@ -188,7 +188,8 @@ def fly_block(b, x0, params, gains, refs, dist, dt, n_steps, ctrl_every, record_
                 n_alive -= 1
                 out.status[lo + j] = ST[j]
                 out.stop_step[lo + j] = step + 1
-            if not alive[j]:  # a stopped lane flies on from its start, unrecorded
+                # the stopped lane flies on, unrecorded, from its start (finite numbers
+                # instead of whatever made it stop)
                 for n in range(NX):
                     X[n, j] = x0[lo + j, n]
                 for n in range(4):

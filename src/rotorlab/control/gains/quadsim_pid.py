@@ -58,14 +58,11 @@ def pack(spec: Any, vehicle: Vehicle, file: str, model: str = "body") -> np.ndar
     return g
 
 
-def used_integrators(gains: np.ndarray) -> list[int]:
-    return loop_integrators(gains)
-
-
-def tuning(commanded: set[str], gains: np.ndarray) -> list[str]:
-    """kp, ki, kd of the loops whose channel is commanded (non-zero gains only)."""
-    return loop_tuning(commanded, gains)
+# the PID loops' own: integrators with ki > 0; kp, ki, kd of the commanded channels
+used_integrators = loop_integrators
+tuning = loop_tuning
 
 
 def start_value(key: str, gains: np.ndarray, vehicle: Vehicle) -> float | None:
+    """The packed value of a loop gain such as ``"roll.kp"``."""
     return loop_start_value(key, gains)
