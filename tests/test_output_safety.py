@@ -175,20 +175,21 @@ def test_ctrl_c_mid_flight_writes_the_rows_flown(tmp_path: Path) -> None:
 
             return Waiting()
 
-    long = SHORT.replace("duration_s = 0.3", "duration_s = 2000.0")  # 2e6 steps: seconds of flight
+    long = SHORT.replace("duration_s = 0.3", "duration_s = 20000.0")  # 2e7 steps: seconds of flight
     long = long.replace('type = "quadsim-pid"', 'type = "quadsim-pid"\nrate_hz = 100.0')
     long += "\n[output]\nevery = 1000\n"
     scenario = _scenario(tmp_path, long)
     (tmp_path / "warm").mkdir()
-    warm = invoke("run", _scenario(tmp_path / "warm", long.replace("2000.0", "0.3")), "--out", tmp_path / "w")
+    short = long.replace("20000.0", "0.3")
+    warm = invoke("run", _scenario(tmp_path / "warm", short), "--out", tmp_path / "w")
     assert warm.exit_code == 0, warm.output  # the shape compiled before the timed wait
-    with mock.patch("rotorlab.sim.threads.ThreadPoolExecutor", CtrlCWhileWaiting):
+    with mock.patch("rotorlab.sim.threads._pool", lambda k: CtrlCWhileWaiting(max_workers=k)):
         res = invoke("run", scenario, "--out", tmp_path / "out", "--no-plots")
     assert res.exit_code == 130, res.output
     line = res.stderr.strip().splitlines()[-1]
     assert line.startswith("interrupted at t = ") and f"to {tmp_path / 'out'}/" in line, line
     rows = np.loadtxt(tmp_path / "out" / "result.csv", delimiter=",", skiprows=1, ndmin=2)
-    assert 1 <= len(rows) < 2001 and np.all(np.isfinite(rows)), len(rows)
+    assert 1 <= len(rows) < 20001 and np.all(np.isfinite(rows)), len(rows)
 
 
 def test_a_writer_refused_before_the_holder_wrote_its_name_waits_for_it(tmp_path: Path) -> None:

@@ -82,24 +82,39 @@ def no_sensors() -> SensorInputs:
     return SensorInputs(np.zeros((1, 0)), np.zeros(1, dtype=np.uint64), none, none.copy(), np.zeros((1, 0)))
 
 
+#: the Outputs arrays the kernel's record_row writes whole (every column of every row it records)
+ROW_ARRAYS = ("state", "rotor", "rotor_cmd", "throttle", "request", "att_ref", "wrench", "saturated")
+
+
 def allocate_outputs(n: int, n_rows: int, n_steps: int, n_sensor_cols: int = 0, n_estimate_cols: int = 0,
                      n_battery_cols: int = 0, sensor_state: tuple[int, int, int] | None = None,
-                     ) -> Outputs:  # fmt: skip
+                     blank: bool = True) -> Outputs:  # fmt: skip
     """The kernel's output arrays for n vehicles and n_rows output rows (n_sensor_cols: NH
     with sensors, else 0; n_estimate_cols: NEO with an estimator, else 0; n_battery_cols: NBO
     with a battery, else 0; sensor_state: the kernel's (NB, NH, NE) to keep the sensors' and
-    the estimator's rows at the end, None: not kept)."""
+    the estimator's rows at the end, None: not kept). The rows come blank (NaN; saturation
+    flags 0); ``blank=False`` leaves those of :data:`ROW_ARRAYS` unset, for a caller that
+    blanks what the flight did not write afterwards (:func:`blank_unwritten`) instead of
+    writing every row twice."""
     nb, nh, ne = sensor_state if sensor_state is not None else (0, 0, 0)
     m = n if sensor_state is not None else 0
+
+    def rows(k: int, dtype: type = float) -> np.ndarray:
+        if not blank:
+            return np.empty((n, n_rows, k), dtype=dtype)
+        if dtype is not float:
+            return np.zeros((n, n_rows, k), dtype=dtype)
+        return np.full((n, n_rows, k), np.nan)
+
     return Outputs(
-        state=np.full((n, n_rows, NC), np.nan),
-        rotor=np.full((n, n_rows, 4), np.nan),
-        rotor_cmd=np.full((n, n_rows, 4), np.nan),
-        throttle=np.full((n, n_rows, 4), np.nan),
-        request=np.full((n, n_rows, 4), np.nan),
-        att_ref=np.full((n, n_rows, 4), np.nan),
-        wrench=np.full((n, n_rows, 4), np.nan),
-        saturated=np.zeros((n, n_rows, 4), dtype=np.uint8),
+        state=rows(NC),
+        rotor=rows(4),
+        rotor_cmd=rows(4),
+        throttle=rows(4),
+        request=rows(4),
+        att_ref=rows(4),
+        wrench=rows(4),
+        saturated=rows(4, np.uint8),
         status=np.zeros(n, dtype=np.int64),
         n_rec=np.zeros(n, dtype=np.int64),
         stop_step=np.full(n, n_steps, dtype=np.int64),
@@ -112,3 +127,19 @@ def allocate_outputs(n: int, n_rows: int, n_steps: int, n_sensor_cols: int = 0, 
         hold_end=np.full((m, nh), np.nan),
         e_end=np.full((m, ne), np.nan),
     )
+
+
+def blank_unwritten(out: Outputs) -> None:
+    """Blank (NaN; saturation flags 0) the rows of :data:`ROW_ARRAYS` at or after a vehicle's
+    n_rec: those of outputs allocated with ``blank=False`` that its flight did not write (it
+    stopped, or was interrupted)."""
+    n_rows = out.state.shape[1]
+    short = np.flatnonzero(out.n_rec < n_rows)
+    if short.size == 0:
+        return
+    unwritten = np.arange(n_rows)[None, :] >= out.n_rec[short, None]  # (S, R)
+    for name in ROW_ARRAYS:
+        a = getattr(out, name)
+        part = a[short]
+        part[unwritten] = 0 if a.dtype == np.uint8 else np.nan
+        a[short] = part

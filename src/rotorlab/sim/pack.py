@@ -144,8 +144,10 @@ def prepare(scenario: Scenario) -> Prepared:
     return Prepared(x0, params, scenario.gains.copy(), refs, dist, sens.params.copy(), sens.seed, est)
 
 
-def result_from_outputs(scenario: Scenario, out: Outputs, i: int) -> Result:
-    """The Result of row ``i`` of a batch output, truncated where that vehicle stopped."""
+def result_from_outputs(scenario: Scenario, out: Outputs, i: int, refs: np.ndarray | None = None) -> Result:
+    """The Result of row ``i`` of a batch output, truncated where that vehicle stopped; ``refs``
+    (K, NR): the references it flew at the controller updates (its Prepared.refs), else they
+    are sampled again."""
     n = int(out.n_rec[i])
     t = np.arange(n) * scenario.dt_s * scenario.record_every
     status = int(out.status[i])
@@ -165,7 +167,11 @@ def result_from_outputs(scenario: Scenario, out: Outputs, i: int) -> Result:
     names = scenario.command_names
     # the references as the controller held them (zero-order hold between its updates)
     steps = np.arange(n) * scenario.record_every
-    refs = reference_channels(scenario, (steps // scenario.ctrl_every) * scenario.control_period_s)
+    k = steps // scenario.ctrl_every
+    if refs is None:
+        refs = reference_channels(scenario, k * scenario.control_period_s)
+    else:
+        refs = refs[:, : len(names)][k]  # the command channels only (a gather of the rows)
     # a batch of one hands over its arrays; rows of a larger batch are copied out so
     # that a Result never keeps the whole batch alive
     own = out.state.shape[0] > 1

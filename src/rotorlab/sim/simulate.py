@@ -12,7 +12,7 @@ import numpy as np
 from ..layout import NBO, ND, NEO, NH
 from ..output.result import Result
 from ..scenario.build import Scenario
-from .outputs import Outputs, SensorInputs, allocate_outputs, no_sensors
+from .outputs import Outputs, SensorInputs, allocate_outputs, blank_unwritten, no_sensors
 from .pack import Prepared, prepare, result_from_outputs
 
 
@@ -52,7 +52,7 @@ def run_prepared(scenario: Scenario, rows: list[Prepared]) -> Outputs:
     gains = _stack_shared([r.gains for r in rows])
     sensed = scenario.sensors is not None
     out = allocate_outputs(n, n_rows, n_steps, NH if sensed else 0, NEO if scenario.estimator else 0,
-                           NBO if scenario.battery else 0)  # fmt: skip
+                           NBO if scenario.battery else 0, blank=False)  # fmt: skip
     kernel = kernel_module(*scenario.kernel_shape)
     x0 = np.ascontiguousarray(np.stack([r.x0 for r in rows]))
     params = np.ascontiguousarray(np.stack([r.params for r in rows]))
@@ -69,7 +69,9 @@ def run_prepared(scenario: Scenario, rows: list[Prepared]) -> Outputs:
     try:
         threads.fly(kernel, x0, params, gains, refs, dist, *steps, out, sens=sens)
     except KeyboardInterrupt:
+        blank_unwritten(out)
         raise Interrupted(out) from None
+    blank_unwritten(out)
     return out
 
 
@@ -87,8 +89,10 @@ def simulate(scenario: Scenario) -> Result:
         from .adaptive import simulate_adaptive
 
         return simulate_adaptive(scenario)
+    prepared = prepare(scenario)
     try:
-        out = run_prepared(scenario, [prepare(scenario)])
+        out = run_prepared(scenario, [prepared])
     except Interrupted as stop:
-        raise Interrupted(stop.outputs, result_from_outputs(scenario, stop.outputs, 0)) from None
-    return result_from_outputs(scenario, out, 0)
+        result = result_from_outputs(scenario, stop.outputs, 0, prepared.refs)
+        raise Interrupted(stop.outputs, result) from None
+    return result_from_outputs(scenario, out, 0, prepared.refs)

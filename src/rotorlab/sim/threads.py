@@ -3,13 +3,14 @@
 
 numba's own ``parallel=True`` would do the same, but compiling its parallel loop doubled
 the time of a kernel's first compilation (measured: 8.6 s against 4.5 s for the demo's
-shape); slices of the batch on Python threads cost nothing to compile and one thread
-start-up per call.
+shape); slices of the batch on Python threads cost nothing to compile, and the threads
+are started once per process and kept.
 """
 
 from __future__ import annotations
 
 import os
+import threading
 from concurrent.futures import ThreadPoolExecutor
 from types import ModuleType
 
@@ -17,6 +18,19 @@ import numpy as np
 
 from ..layout import NI
 from .outputs import Outputs, SensorInputs, no_sensors
+
+_pools: dict[int, ThreadPoolExecutor] = {}
+_pools_lock = threading.Lock()
+
+
+def _pool(k: int) -> ThreadPoolExecutor:
+    """The process's pool for k slices at once, started on first use and kept (starting threads
+    anew for every flight cost a short flight a tenth of its time)."""
+    with _pools_lock:
+        pool = _pools.get(k)
+        if pool is None:
+            pool = _pools[k] = ThreadPoolExecutor(max_workers=k, thread_name_prefix="rotorlab-fly")
+        return pool
 
 
 def worker_count() -> int:
@@ -64,19 +78,25 @@ def fly(kernel: ModuleType, x0: np.ndarray, params: np.ndarray, gains: np.ndarra
     per = -(-n_blocks // k) * kernel.LANES
     bounds = [(lo, min(lo + per, n)) for lo in range(0, n, per)]
 
-    def one(lo_hi: tuple[int, int]) -> None:
-        lo, hi = lo_hi
-        part = out if (lo, hi) == (0, n) else Outputs(*(a[lo:hi] for a in out))
-        s = sens_rows(sens, lo, hi)
-        kernel.run(x0[lo:hi], _rows(integ0, lo, hi), params[lo:hi], _rows(gains, lo, hi), _rows(refs, lo, hi),
-                   _rows(dist, lo, hi), *args, part, stop, s)  # fmt: skip
+    done = [threading.Event() for _ in bounds]
 
-    pool = ThreadPoolExecutor(max_workers=len(bounds))
+    def one(i: int) -> None:
+        lo, hi = bounds[i]
+        try:
+            part = out if (lo, hi) == (0, n) else Outputs(*(a[lo:hi] for a in out))
+            s = sens_rows(sens, lo, hi)
+            kernel.run(x0[lo:hi], _rows(integ0, lo, hi), params[lo:hi], _rows(gains, lo, hi),
+                       _rows(refs, lo, hi), _rows(dist, lo, hi), *args, part, stop, s)  # fmt: skip
+        finally:
+            done[i].set()
+
+    pool = _pool(len(bounds))
+    futures = [pool.submit(one, i) for i in range(len(bounds))]
     try:
-        for future in [pool.submit(one, b) for b in bounds]:
+        for future in futures:
             future.result()
     except BaseException:
         stop[0] = 1
+        for slice_done in done:  # every slice ends within a few hundred steps: the outputs are whole
+            slice_done.wait()
         raise
-    finally:
-        pool.shutdown(wait=True)
