@@ -1,13 +1,14 @@
 """Where a vehicle-step's time goes: the kernel's parts timed one by one, and whole-flight
 variants of the hover-and-step case against its baseline, in one run.
 
-Parts: each compiled block function of the flight (rotorlab.dynamics, rotorlab.control,
-rotorlab.sim.steps) called in a compiled loop on a block of ``--lanes`` identical
-vehicles, in ns per vehicle (lane) per call, then per vehicle-step (x4 for the RK4
-derivative, x3 for its stages, ...). Trig: the vectorised sincos per angle, and how many
-a step takes. Variants: the whole kernel (rotorlab.sim.simulate.run_prepared, N
-vehicles) with one thing changed: the Euler integrator, the PID at 100 Hz, recording
-every step or every 1000, no controller, instantaneous motors, drag and a wind.
+Parts: each compiled block function of the flight (the demo shape's plant step from its
+kernel module, rotorlab.dynamics, rotorlab.control) called in a compiled loop on a block of
+``--lanes`` identical vehicles, in ns per vehicle (lane) per call, then per vehicle-step.
+Inside the plant step, for reference: one derivative as a block function of its own (the
+step inlines four), and the vectorised sincos per angle (twelve a step).
+Variants: the whole kernel (rotorlab.sim.simulate.run_prepared, N vehicles) with one thing
+changed: the Euler integrator, the PID at 100 Hz, recording every step or every 1000, no
+controller, instantaneous motors, drag and a wind.
 
 Speed is per CPU-second of this process as well as per wall second (the machine is
 shared; CPU time moves less with the load). The load average is printed with the table.
@@ -46,6 +47,7 @@ def part_costs(lanes: int, repeats: int) -> list[tuple[str, float, float]]:
     from rotorlab.layout import NC, ND, NR, NX, S_ATT
     from rotorlab.scenario.build import parse_scenario
     from rotorlab.sim import steps
+    from rotorlab.sim.codegen import kernel_module
     from rotorlab.sim.pack import prepare
 
     sc = parse_scenario(case_table(1.0, 1000), "bench", Path("."))
@@ -73,15 +75,13 @@ def part_costs(lanes: int, repeats: int) -> list[tuple[str, float, float]]:
         for _ in range(n):
             body.derivative(X, U, P, D, K)
 
-    @njit
-    def t_stage(n, X, K, XT):
-        for _ in range(n):
-            steps.stage(X, K, 0.0005, XT)
+    plant_step = kernel_module("body", "quadsim-pid", "throttle", "rk4").plant_step
 
     @njit
-    def t_update(n, XT, K):
-        for _ in range(n):
-            steps.rk4_update(XT, K, K, K, K, 1e-12)
+    def t_plant(n, X, XT, U, P, D):  # n steps, the state going back and forth between X and XT
+        for _ in range(n // 2):
+            plant_step(X, XT, U, P, D, 1e-3)
+            plant_step(XT, X, U, P, D, 1e-3)
 
     @njit
     def t_canon(n, X, C):
@@ -118,9 +118,8 @@ def part_costs(lanes: int, repeats: int) -> list[tuple[str, float, float]]:
     angles = np.linspace(-1.0, 1.0, L)
     s_out, c_out = np.empty(L), np.empty(L)
     parts = [
-        ("derivative (rigid body, motor lag, drag, gyro, disturbance)", t_deriv, (X, U, P, D, K), 4.0),
-        ("RK4 stages x + (h a) k", t_stage, (X, K, XT), 3.0),
-        ("RK4 update", t_update, (XT, K), 1.0),
+        ("plant step: RK4, its 4 derivatives in one lane loop", t_plant, (X, XT, U, P, D), 1.0),
+        ("one derivative alone (rigid body, motor lag, drag, gyro, dist.)", t_deriv, (X, U, P, D, K), 4.0),
         ("canonical state for the controller", t_canon, (X, C), 1.0),
         ("Quad-Sim PID at 1 kHz (4 loops + % mixer)", t_pid, (C, REF, G, I1, I2, P, REQ, ATT), 1.0),
         ("throttle -> rotor speed chain", t_throttle, (REQ, P, U, THR, SAT), 1.0),
@@ -194,8 +193,8 @@ def main() -> None:
     print(f"{'part':62s} {'ns/lane/call':>12s} {'calls/step':>10s} {'ns/step':>8s}")
     total = 0.0
     for name, ns, per in parts:
-        if name.startswith("trig"):
-            print(f"{name:62s} {ns:12.2f} {per:10.0f} {ns * per:8.1f}  (inside the derivative)")
+        if name.startswith(("trig", "one derivative")):
+            print(f"{name:62s} {ns:12.2f} {per:10.0f} {ns * per:8.1f}  (inside the plant step)")
             continue
         total += ns * per
         print(f"{name:62s} {ns:12.2f} {per:10.0f} {ns * per:8.1f}")

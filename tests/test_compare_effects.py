@@ -49,8 +49,10 @@ def test_each_effect_off_in_turn(tmp_path: Path) -> None:
     cols = {n: read_result_csv(out / f"result_{n}.csv") for n in names}
     assert (out / "compare.png").is_file()
     early = cols["with_all"]["t"] < 0.4
-    # before the fault only the ground effect separates the flights
-    np.testing.assert_array_equal(cols["with_all"]["phi"][early], cols["without_ground-effect"]["phi"][early])
+    # before the fault only the ground effect separates the flights: it scales the rotors'
+    # thrust and moments alike, so the roll stays at rounding level in both
+    np.testing.assert_allclose(cols["with_all"]["phi"][early], cols["without_ground-effect"]["phi"][early],
+                               rtol=0, atol=1e-15)  # fmt: skip
     late = cols["with_all"]["t"] > 0.6
     def tilt(c):
         return np.hypot(c["phi"], c["theta"])[late].max()

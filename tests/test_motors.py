@@ -155,6 +155,5 @@ def test_the_vehicle_schema_offers_every_registered_motor_form():
     assert set(get_args(MotorSpec.model_fields["form"].annotation)) == set(MOTOR_NAMES)
     for entry in MOTORS.values():
         mod = entry.compiled()
-        assert mod.MODEL_ROWS == (entry.state == "speed")
-        if not mod.MODEL_ROWS:
-            assert callable(mod.speed_view) and callable(mod.motor_rows)
+        for name in ("rotor_speed", "state_of_speed", "lane_view", "lane_rows"):
+            assert callable(getattr(mod, name)), (entry.name, name)

@@ -2,9 +2,11 @@
 
 A block holds L vehicles column-wise: state X (NX, L), rotor speed commands U (4, L),
 parameters P (NP, L), disturbances D (ND, L) (slots of :mod:`rotorlab.layout`). The
-models loop over the lanes, and these helpers are inlined into that loop so that it runs
-in SIMD lanes: no allocation, no calls into the C library, no branches on the data.
-Each takes the block arrays and the lane j and returns scalars.
+models' lane derivatives take one lane's state s (NX-tuple), commands u (4-tuple) and
+disturbance d (ND-tuple) (rotorlab.dynamics.lane) with the parameter block P and the lane
+j; these helpers are inlined into them, and they into a loop over the lanes, so that it
+runs in SIMD lanes: no allocation, no calls into the C library, no branches on the data.
+Each returns scalars.
 """
 
 from __future__ import annotations
@@ -54,11 +56,11 @@ def clip(v, lim):
 
 
 @inline
-def euler_trig(X, j):
-    """(sin phi, cos phi, sin theta, cos theta, sin psi, cos psi) of lane j."""
-    sf, cf = sincos(X[S_ATT, j])
-    st, ct = sincos(X[S_ATT + 1, j])
-    sp, cp = sincos(X[S_ATT + 2, j])
+def euler_trig(s):
+    """(sin phi, cos phi, sin theta, cos theta, sin psi, cos psi) of a lane state s."""
+    sf, cf = sincos(s[S_ATT])
+    st, ct = sincos(s[S_ATT + 1])
+    sp, cp = sincos(s[S_ATT + 2])
     return sf, cf, st, ct, sp, cp
 
 
@@ -85,49 +87,51 @@ def quaternion_entries(q0, q1, q2, q3):
 
 
 @inline
-def rotor_wrench(X, P, D, j):
-    """(U1 [N], U2, U3, U4 [N m], Omega_bar [rad/s]) of lane j's rotor speeds.
+def rotor_wrench(s, P, d, j):
+    """(U1 [N], U2, U3, U4 [N m], Omega_bar [rad/s]) of a lane state's rotor speeds s[S_ROTOR ..].
 
     [U1..U4] = A [(1 - l_i) Omega_i^2] with A the allocation matrix and l_i the fraction of
-    rotor i's thrust and drag torque lost to a fault (D[D_ROTOR_LOSS + i], zero when healthy:
+    rotor i's thrust and drag torque lost to a fault (d[D_ROTOR_LOSS + i], zero when healthy:
     then the product is Omega_i^2 bit for bit); Omega_bar = sum s_i Omega_i is the net rotor
     speed of the gyroscopic torque. (The ground effect's gain on U1..U3 is added by the
     flight shape with aero: rotorlab.dynamics.rotor_aero.)
     """
-    u0 = 0.0
-    u1 = 0.0
-    u2 = 0.0
-    u3 = 0.0
-    obar = 0.0
-    for i in range(4):
-        om = X[S_ROTOR + i, j]
-        w2 = om * om * (1.0 - D[D_ROTOR_LOSS + i, j])
-        u0 += P[P_MIX + i, j] * w2
-        u1 += P[P_MIX + 4 + i, j] * w2
-        u2 += P[P_MIX + 8 + i, j] * w2
-        u3 += P[P_MIX + 12 + i, j] * w2
-        obar += P[P_SPIN + i, j] * om
+    o0, o1, o2, o3 = s[S_ROTOR], s[S_ROTOR + 1], s[S_ROTOR + 2], s[S_ROTOR + 3]
+    w0 = o0 * o0 * (1.0 - d[D_ROTOR_LOSS])
+    w1 = o1 * o1 * (1.0 - d[D_ROTOR_LOSS + 1])
+    w2 = o2 * o2 * (1.0 - d[D_ROTOR_LOSS + 2])
+    w3 = o3 * o3 * (1.0 - d[D_ROTOR_LOSS + 3])
+    M = P_MIX
+    u0 = 0.0 + P[M, j] * w0 + P[M + 1, j] * w1 + P[M + 2, j] * w2 + P[M + 3, j] * w3
+    u1 = 0.0 + P[M + 4, j] * w0 + P[M + 5, j] * w1 + P[M + 6, j] * w2 + P[M + 7, j] * w3
+    u2 = 0.0 + P[M + 8, j] * w0 + P[M + 9, j] * w1 + P[M + 10, j] * w2 + P[M + 11, j] * w3
+    u3 = 0.0 + P[M + 12, j] * w0 + P[M + 13, j] * w1 + P[M + 14, j] * w2 + P[M + 15, j] * w3
+    obar = 0.0 + P[P_SPIN, j] * o0 + P[P_SPIN + 1, j] * o1 + P[P_SPIN + 2, j] * o2 + P[P_SPIN + 3, j] * o3
     return u0, u1, u2, u3, obar
 
 
 @inline
-def motor_lag(X, U, P, j, OUT):
-    """Omega_i_dot = (Omega_cmd_i - Omega_i) / tau_m into OUT (zero when tau_m = 0: P_INV_TAU = 0)."""
+def motor_lag(s, u, P, j):
+    """(Omega_cmd_i - Omega_i) / tau_m of the four rotors (zero when tau_m = 0: P_INV_TAU = 0)."""
     inv_tau = P[P_INV_TAU, j]  # zero for instantaneous motors
-    for i in range(4):
-        OUT[S_ROTOR + i, j] = (U[i, j] - X[S_ROTOR + i, j]) * inv_tau
+    return (
+        (u[0] - s[S_ROTOR]) * inv_tau,
+        (u[1] - s[S_ROTOR + 1]) * inv_tau,
+        (u[2] - s[S_ROTOR + 2]) * inv_tau,
+        (u[3] - s[S_ROTOR + 3]) * inv_tau,
+    )
 
 
 @inline
-def body_torque(wx, wy, wz, u1, u2, u3, obar, P, D, j):
+def body_torque(wx, wy, wz, u1, u2, u3, obar, P, d, j):
     """Total body torque [N m]: rotors + gyroscopic (-omega x J_TP Omega_bar e_z) + drag
     (-diag(k4 L, k5 L, k6) omega) + disturbance."""
     h = P[P_JTP, j] * obar
     L = P[P_ARM, j]
     return (
-        u1 + -wy * h + -P[P_DRAG + 3, j] * L * wx + D[D_TORQUE_B, j],
-        u2 + wx * h + -P[P_DRAG + 4, j] * L * wy + D[D_TORQUE_B + 1, j],
-        u3 + 0.0 + -P[P_DRAG + 5, j] * wz + D[D_TORQUE_B + 2, j],
+        u1 + -wy * h + -P[P_DRAG + 3, j] * L * wx + d[D_TORQUE_B],
+        u2 + wx * h + -P[P_DRAG + 4, j] * L * wy + d[D_TORQUE_B + 1],
+        u3 + 0.0 + -P[P_DRAG + 5, j] * wz + d[D_TORQUE_B + 2],
     )
 
 
@@ -156,29 +160,26 @@ def rate_dot(wx, wy, wz, tx, ty, tz, P, j):
 
 
 @inline
-def euler_kinematics(sf, cf, st, ct, wx, wy, wz, j, OUT):
-    """Theta_dot = T(Theta) omega_b (lecture eq 7) into the attitude slots of OUT."""
+def euler_kinematics(sf, cf, st, ct, wx, wy, wz):
+    """Theta_dot = T(Theta) omega_b (lecture eq 7): the four attitude rows (the fourth, unused
+    by Euler angles, zero)."""
     inv_ct = 1.0 / ct
     tt = st * inv_ct
-    OUT[S_ATT, j] = wx + sf * tt * wy + cf * tt * wz
-    OUT[S_ATT + 1, j] = cf * wy - sf * wz
-    OUT[S_ATT + 2, j] = (sf * wy + cf * wz) * inv_ct
-    OUT[S_ATT + 3, j] = 0.0 * wx
+    return (
+        wx + sf * tt * wy + cf * tt * wz,
+        cf * wy - sf * wz,
+        (sf * wy + cf * wz) * inv_ct,
+        0.0 * wx,
+    )
 
 
 @inline
-def body_rotation_and_motors(X, U, P, D, j, OUT):
-    """Body rates and motors of lane j into OUT: omega_b_dot = J^-1 (tau - omega_b x J omega_b)
-    with the rotor, gyroscopic, drag and disturbance torques, and the motor lag (the second
-    lane loop of every model with body rates)."""
-    wx, wy, wz = X[S_RATE, j], X[S_RATE + 1, j], X[S_RATE + 2, j]
-    U1, U2, U3, U4, obar = rotor_wrench(X, P, D, j)
-    tx, ty, tz = body_torque(wx, wy, wz, U2, U3, U4, obar, P, D, j)
-    a0, a1, a2 = rate_dot(wx, wy, wz, tx, ty, tz, P, j)
-    OUT[S_RATE, j] = a0
-    OUT[S_RATE + 1, j] = a1
-    OUT[S_RATE + 2, j] = a2
-    motor_lag(X, U, P, j, OUT)
+def body_rate_dot(s, u2, u3, u4, obar, P, d, j):
+    """omega_b_dot = J^-1 (tau - omega_b x J omega_b) of a lane with body rates, with the rotor
+    torques u2..u4, the gyroscopic torque of Omega_bar, drag and the disturbance torque."""
+    wx, wy, wz = s[S_RATE], s[S_RATE + 1], s[S_RATE + 2]
+    tx, ty, tz = body_torque(wx, wy, wz, u2, u3, u4, obar, P, d, j)
+    return rate_dot(wx, wy, wz, tx, ty, tz, P, j)
 
 
 @inline

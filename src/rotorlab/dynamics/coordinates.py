@@ -22,6 +22,9 @@ from ..layout import (
     C_U,
     C_V,
     C_W,
+    C_X,
+    C_Y,
+    C_Z,
     NC,
     NX,
     P_GROUND,
@@ -35,6 +38,7 @@ from ..layout import (
 )
 from ..rotation import euler_rotation_entries, euler_to_quaternion
 from .common import inline, quaternion_entries, rotation_entries
+from .lane import state_of
 from .trig import asin, atan2, sincos
 
 # |cos(theta)| below this stops an Euler-angle model: |theta| > arccos(1e-2) (~89.4 deg)
@@ -43,49 +47,57 @@ SINGULAR_THETA = float(np.arccos(SINGULARITY_COS))
 
 
 @inline
-def _euler_of_quaternion(X, j):
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = quaternion_entries(
-        X[S_ATT, j], X[S_ATT + 1, j], X[S_ATT + 2, j], X[S_ATT + 3, j]
-    )
+def _euler_of_quaternion(q0, q1, q2, q3):
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = quaternion_entries(q0, q1, q2, q3)
     s = min(max(-r20, -1.0), 1.0)
     return atan2(r21, r22), asin(s), atan2(r10, r00)
+
+
+@inline
+def canonical_of(s, quaternion, world_velocity, euler_rates):
+    """The canonical 12-state (tuple) of a lane state s (NX-tuple, rotorlab.dynamics.lane)."""
+    if quaternion:
+        phi, theta, psi = _euler_of_quaternion(s[S_ATT], s[S_ATT + 1], s[S_ATT + 2], s[S_ATT + 3])
+    else:
+        phi, theta, psi = s[S_ATT], s[S_ATT + 1], s[S_ATT + 2]
+    a, b, c = s[S_VEL], s[S_VEL + 1], s[S_VEL + 2]
+    sf, cf = sincos(phi)
+    st, ct = sincos(theta)
+    if world_velocity:
+        sp, cp = sincos(psi)
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_entries(sf, cf, st, ct, sp, cp)
+        u = r00 * a + r10 * b + r20 * c
+        v = r01 * a + r11 * b + r21 * c
+        w = r02 * a + r12 * b + r22 * c
+    else:
+        u, v, w = a, b, c
+    fd, td, pd = s[S_RATE], s[S_RATE + 1], s[S_RATE + 2]
+    if euler_rates:
+        p = fd - st * pd
+        q = cf * td + sf * ct * pd
+        r = -sf * td + cf * ct * pd
+    else:
+        p, q, r = fd, td, pd
+    return s[S_POS], s[S_POS + 1], s[S_POS + 2], phi, theta, psi, u, v, w, p, q, r
 
 
 @inline
 def canonical_lanes(X, C, quaternion, world_velocity, euler_rates):
     """Write the canonical state of every lane of X (NX, L) into C (NC, L)."""
     for j in range(X.shape[1]):
-        for i in range(3):
-            C[i, j] = X[S_POS + i, j]
-        if quaternion:
-            phi, theta, psi = _euler_of_quaternion(X, j)
-        else:
-            phi, theta, psi = X[S_ATT, j], X[S_ATT + 1, j], X[S_ATT + 2, j]
-        C[C_PHI, j] = phi
-        C[C_THETA, j] = theta
-        C[C_PSI, j] = psi
-        a, b, c = X[S_VEL, j], X[S_VEL + 1, j], X[S_VEL + 2, j]
-        sf, cf = sincos(phi)
-        st, ct = sincos(theta)
-        if world_velocity:
-            sp, cp = sincos(psi)
-            r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_entries(sf, cf, st, ct, sp, cp)
-            C[C_U, j] = r00 * a + r10 * b + r20 * c
-            C[C_V, j] = r01 * a + r11 * b + r21 * c
-            C[C_W, j] = r02 * a + r12 * b + r22 * c
-        else:
-            C[C_U, j] = a
-            C[C_V, j] = b
-            C[C_W, j] = c
-        fd, td, pd = X[S_RATE, j], X[S_RATE + 1, j], X[S_RATE + 2, j]
-        if euler_rates:
-            C[C_P, j] = fd - st * pd
-            C[C_Q, j] = cf * td + sf * ct * pd
-            C[C_R, j] = -sf * td + cf * ct * pd
-        else:
-            C[C_P, j] = fd
-            C[C_Q, j] = td
-            C[C_R, j] = pd
+        c = canonical_of(state_of(X, j), quaternion, world_velocity, euler_rates)
+        C[C_X, j] = c[C_X]
+        C[C_Y, j] = c[C_Y]
+        C[C_Z, j] = c[C_Z]
+        C[C_PHI, j] = c[C_PHI]
+        C[C_THETA, j] = c[C_THETA]
+        C[C_PSI, j] = c[C_PSI]
+        C[C_U, j] = c[C_U]
+        C[C_V, j] = c[C_V]
+        C[C_W, j] = c[C_W]
+        C[C_P, j] = c[C_P]
+        C[C_Q, j] = c[C_Q]
+        C[C_R, j] = c[C_R]
 
 
 @inline

@@ -35,10 +35,7 @@ from ..layout import (
     C_V,
     C_W,
     C_Z,
-    D_FORCE_B,
-    D_TORQUE_B,
     MAX_CONTACT_POINTS,
-    ND,
     P_CONTACT_C,
     P_CONTACT_EPS,
     P_CONTACT_K,
@@ -46,9 +43,58 @@ from ..layout import (
     P_CONTACT_ON,
     P_CONTACT_POS,
 )
-from .common import rotation_entries
+from .common import inline, rotation_entries
 from .jit import block_jit
+from .lane import add_body_wrench, canonical_row_of, dist_of, put_dist
 from .trig import sincos
+
+
+@inline
+def lane_wrench(c, P, j):
+    """The floor's contact force [N] and torque [N m], body axes (6 scalars), of a lane: c its
+    canonical state (12-tuple), P (NP, L) the parameters (layout.P_CONTACT_*)."""
+    sf, cf = sincos(c[C_PHI])
+    st, ct = sincos(c[C_THETA])
+    sp, cp = sincos(c[C_PSI])
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_entries(sf, cf, st, ct, sp, cp)
+    z = c[C_Z]
+    u, v, w = c[C_U], c[C_V], c[C_W]
+    p, q, r = c[C_P], c[C_Q], c[C_R]
+    k, damping = P[P_CONTACT_K, j], P[P_CONTACT_C, j]
+    mu, eps2 = P[P_CONTACT_MU, j], P[P_CONTACT_EPS, j] * P[P_CONTACT_EPS, j]
+    fx = 0.0
+    fy = 0.0
+    fz = 0.0
+    mx = 0.0
+    my = 0.0
+    mz = 0.0
+    for i in range(MAX_CONTACT_POINTS):
+        o = P_CONTACT_POS + 3 * i
+        x_, y_, z_ = P[o, j], P[o + 1, j], P[o + 2, j]
+        height = z + r20 * x_ + r21 * y_ + r22 * z_
+        # the point's velocity, body then world axes
+        bx = u + (q * z_ - r * y_)
+        by = v + (r * x_ - p * z_)
+        bz = w + (p * y_ - q * x_)
+        vx = r00 * bx + r01 * by + r02 * bz
+        vy = r10 * bx + r11 * by + r12 * bz
+        vz = r20 * bx + r21 * by + r22 * bz
+        push = max(-k * height - damping * vz, 0.0)  # k d + c d_dot, d = -height, never pulling
+        normal = P[P_CONTACT_ON + i, j] * (push if height < 0.0 else 0.0)
+        slip = mu * normal / np.sqrt(vx * vx + vy * vy + eps2)
+        wx = -slip * vx
+        wy = -slip * vy
+        # the world force (wx, wy, normal) in body axes, and its moment about the centre of mass
+        ex = r00 * wx + r10 * wy + r20 * normal
+        ey = r01 * wx + r11 * wy + r21 * normal
+        ez = r02 * wx + r12 * wy + r22 * normal
+        fx += ex
+        fy += ey
+        fz += ez
+        mx += y_ * ez - z_ * ey
+        my += z_ * ex - x_ * ez
+        mz += x_ * ey - y_ * ex
+    return fx, fy, fz, mx, my, mz
 
 
 @block_jit
@@ -57,53 +103,6 @@ def add_wrench(C, P, D, DC):
     added to its D_FORCE_B and D_TORQUE_B rows; C (NC, L) the canonical state, P (NP, L) the
     parameters (layout.P_CONTACT_*). D and DC must be distinct arrays."""
     for j in range(C.shape[1]):
-        for n in range(ND):
-            DC[n, j] = D[n, j]
-    for j in range(C.shape[1]):
-        sf, cf = sincos(C[C_PHI, j])
-        st, ct = sincos(C[C_THETA, j])
-        sp, cp = sincos(C[C_PSI, j])
-        r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_entries(sf, cf, st, ct, sp, cp)
-        z = C[C_Z, j]
-        u, v, w = C[C_U, j], C[C_V, j], C[C_W, j]
-        p, q, r = C[C_P, j], C[C_Q, j], C[C_R, j]
-        k, c = P[P_CONTACT_K, j], P[P_CONTACT_C, j]
-        mu, eps2 = P[P_CONTACT_MU, j], P[P_CONTACT_EPS, j] * P[P_CONTACT_EPS, j]
-        fx = 0.0
-        fy = 0.0
-        fz = 0.0
-        mx = 0.0
-        my = 0.0
-        mz = 0.0
-        for i in range(MAX_CONTACT_POINTS):
-            o = P_CONTACT_POS + 3 * i
-            x_, y_, z_ = P[o, j], P[o + 1, j], P[o + 2, j]
-            height = z + r20 * x_ + r21 * y_ + r22 * z_
-            # the point's velocity, body then world axes
-            bx = u + (q * z_ - r * y_)
-            by = v + (r * x_ - p * z_)
-            bz = w + (p * y_ - q * x_)
-            vx = r00 * bx + r01 * by + r02 * bz
-            vy = r10 * bx + r11 * by + r12 * bz
-            vz = r20 * bx + r21 * by + r22 * bz
-            push = max(-k * height - c * vz, 0.0)  # k d + c d_dot, d = -height, never pulling
-            normal = P[P_CONTACT_ON + i, j] * (push if height < 0.0 else 0.0)
-            slip = mu * normal / np.sqrt(vx * vx + vy * vy + eps2)
-            wx = -slip * vx
-            wy = -slip * vy
-            # the world force (wx, wy, normal) in body axes, and its moment about the centre of mass
-            ex = r00 * wx + r10 * wy + r20 * normal
-            ey = r01 * wx + r11 * wy + r21 * normal
-            ez = r02 * wx + r12 * wy + r22 * normal
-            fx += ex
-            fy += ey
-            fz += ez
-            mx += y_ * ez - z_ * ey
-            my += z_ * ex - x_ * ez
-            mz += x_ * ey - y_ * ex
-        DC[D_FORCE_B, j] = D[D_FORCE_B, j] + fx
-        DC[D_FORCE_B + 1, j] = D[D_FORCE_B + 1, j] + fy
-        DC[D_FORCE_B + 2, j] = D[D_FORCE_B + 2, j] + fz
-        DC[D_TORQUE_B, j] = D[D_TORQUE_B, j] + mx
-        DC[D_TORQUE_B + 1, j] = D[D_TORQUE_B + 1, j] + my
-        DC[D_TORQUE_B + 2, j] = D[D_TORQUE_B + 2, j] + mz
+        d = dist_of(D, j)
+        fx, fy, fz, mx, my, mz = lane_wrench(canonical_row_of(C, j), P, j)
+        put_dist(DC, j, add_body_wrench(d, fx, fy, fz, mx, my, mz))

@@ -8,32 +8,42 @@ plus the drag of lecture eq 52 (corrected) and disturbances taken in world axes
 
 from __future__ import annotations
 
-from ..layout import D_FORCE_B, D_FORCE_W, D_WIND_W, P_DRAG, P_G, P_INV_MASS, S_ATT, S_POS, S_VEL
-from .common import rotor_wrench
-from .coordinates import canonical_lanes, project_lanes, status_lanes
+from ..layout import D_FORCE_B, D_FORCE_W, D_WIND_W, P_DRAG, P_G, P_INV_MASS, S_ATT, S_VEL
+from .common import inline, rotor_wrench
+from .coordinates import canonical_lanes, canonical_of, project_lanes, status_lanes
 from .jit import block_jit
-from .simplified import euler_rotation_and_motors
+from .lane import dist_of, put_state, speeds_of, state_of
+from .simplified import euler_rates_and_motors
+
+
+@inline
+def lane_derivative(s, u, P, d, j):
+    """dX/dt (NX-tuple) of one lane (arguments as rotorlab.dynamics.body.lane_derivative)."""
+    inv_m = P[P_INV_MASS, j]
+    g = P[P_G, j]
+    U1, U2, U3, U4, _ = rotor_wrench(s, P, d, j)
+    xd, yd, zd = s[S_VEL], s[S_VEL + 1], s[S_VEL + 2]
+    dgx = -P[P_DRAG, j] * (xd - d[D_WIND_W])
+    dgy = -P[P_DRAG + 1, j] * (yd - d[D_WIND_W + 1])
+    dgz = -P[P_DRAG + 2, j] * (zd - d[D_WIND_W + 2])
+    v0 = g * s[S_ATT + 1] + (dgx + d[D_FORCE_W] + d[D_FORCE_B]) * inv_m
+    v1 = -g * s[S_ATT] + (dgy + d[D_FORCE_W + 1] + d[D_FORCE_B + 1]) * inv_m
+    v2 = -g + (U1 + dgz + d[D_FORCE_W + 2] + d[D_FORCE_B + 2]) * inv_m
+    a0, a1, a2, a3, e0, e1, e2, m0, m1, m2, m3 = euler_rates_and_motors(s, u, U2, U3, U4, P, d, j)
+    return xd, yd, zd, a0, a1, a2, a3, v0, v1, v2, e0, e1, e2, m0, m1, m2, m3
+
+
+@inline
+def lane_canonical(s):
+    """The canonical 12-state (tuple) of one lane's state s (NX-tuple)."""
+    return canonical_of(s, False, True, True)
 
 
 @block_jit
 def derivative(X, U, P, D, OUT):
     """dX/dt of a block (arguments as rotorlab.dynamics.body.derivative)."""
     for j in range(X.shape[1]):
-        inv_m = P[P_INV_MASS, j]
-        g = P[P_G, j]
-        U1, U2, U3, U4, _ = rotor_wrench(X, P, D, j)
-        xd, yd, zd = X[S_VEL, j], X[S_VEL + 1, j], X[S_VEL + 2, j]
-        OUT[S_POS, j] = xd
-        OUT[S_POS + 1, j] = yd
-        OUT[S_POS + 2, j] = zd
-        dgx = -P[P_DRAG, j] * (xd - D[D_WIND_W, j])
-        dgy = -P[P_DRAG + 1, j] * (yd - D[D_WIND_W + 1, j])
-        dgz = -P[P_DRAG + 2, j] * (zd - D[D_WIND_W + 2, j])
-        OUT[S_VEL, j] = g * X[S_ATT + 1, j] + (dgx + D[D_FORCE_W, j] + D[D_FORCE_B, j]) * inv_m
-        OUT[S_VEL + 1, j] = -g * X[S_ATT, j] + (dgy + D[D_FORCE_W + 1, j] + D[D_FORCE_B + 1, j]) * inv_m
-        OUT[S_VEL + 2, j] = -g + (U1 + dgz + D[D_FORCE_W + 2, j] + D[D_FORCE_B + 2, j]) * inv_m
-    for j in range(X.shape[1]):  # a second lane loop: see rotorlab.dynamics.jit
-        euler_rotation_and_motors(X, U, P, D, j, OUT)
+        put_state(OUT, j, lane_derivative(state_of(X, j), speeds_of(U, j), P, dist_of(D, j), j))
 
 
 @block_jit

@@ -6,50 +6,65 @@ p q r [rad/s, body], rotors. Same physics as the body-frame model in other coord
 
 from __future__ import annotations
 
-from ..layout import D_FORCE_B, D_FORCE_W, D_WIND_W, P_DRAG, P_G, P_INV_MASS, S_POS, S_RATE, S_VEL
+from ..layout import D_FORCE_B, D_FORCE_W, D_WIND_W, P_DRAG, P_G, P_INV_MASS, S_RATE, S_VEL
 from .common import (
-    body_rotation_and_motors,
+    body_rate_dot,
     euler_kinematics,
     euler_trig,
     inline,
+    motor_lag,
     rotation_entries,
     rotor_wrench,
 )
-from .coordinates import canonical_lanes, project_lanes, status_lanes
+from .coordinates import canonical_lanes, canonical_of, project_lanes, status_lanes
 from .jit import block_jit
+from .lane import dist_of, put_state, speeds_of, state_of
 
 
 @inline
-def translation_world(X, r00, r01, r02, r10, r11, r12, r20, r21, r22, U1, P, D, j, OUT):
-    """World-frame translation of lane j into OUT (positions and accelerations):
+def translation_world(s, r00, r01, r02, r10, r11, r12, r20, r21, r22, U1, P, d, j):
+    """World-frame translation of a lane: (x_dot, y_dot, z_dot, x_dd, y_dd, z_dd) with
     X_w_dd = (R [0, 0, U1] - M g e_z - diag(k1, k2, k3) (X_w_dot - wind_w) + F_w + R F_b) / M.
     """
     inv_m = P[P_INV_MASS, j]
-    xd, yd, zd = X[S_VEL, j], X[S_VEL + 1, j], X[S_VEL + 2, j]
-    fbx, fby, fbz = D[D_FORCE_B, j], D[D_FORCE_B + 1, j], D[D_FORCE_B + 2, j] + U1
-    OUT[S_POS, j] = xd
-    OUT[S_POS + 1, j] = yd
-    OUT[S_POS + 2, j] = zd
-    dgx = -P[P_DRAG, j] * (xd - D[D_WIND_W, j])
-    dgy = -P[P_DRAG + 1, j] * (yd - D[D_WIND_W + 1, j])
-    dgz = -P[P_DRAG + 2, j] * (zd - D[D_WIND_W + 2, j])
-    OUT[S_VEL, j] = (r00 * fbx + r01 * fby + r02 * fbz + dgx + D[D_FORCE_W, j]) * inv_m
-    OUT[S_VEL + 1, j] = (r10 * fbx + r11 * fby + r12 * fbz + dgy + D[D_FORCE_W + 1, j]) * inv_m
-    OUT[S_VEL + 2, j] = (r20 * fbx + r21 * fby + r22 * fbz + dgz + D[D_FORCE_W + 2, j]) * inv_m - P[P_G, j]
+    xd, yd, zd = s[S_VEL], s[S_VEL + 1], s[S_VEL + 2]
+    fbx, fby, fbz = d[D_FORCE_B], d[D_FORCE_B + 1], d[D_FORCE_B + 2] + U1
+    dgx = -P[P_DRAG, j] * (xd - d[D_WIND_W])
+    dgy = -P[P_DRAG + 1, j] * (yd - d[D_WIND_W + 1])
+    dgz = -P[P_DRAG + 2, j] * (zd - d[D_WIND_W + 2])
+    return (
+        xd, yd, zd,
+        (r00 * fbx + r01 * fby + r02 * fbz + dgx + d[D_FORCE_W]) * inv_m,
+        (r10 * fbx + r11 * fby + r12 * fbz + dgy + d[D_FORCE_W + 1]) * inv_m,
+        (r20 * fbx + r21 * fby + r22 * fbz + dgz + d[D_FORCE_W + 2]) * inv_m - P[P_G, j],
+    )  # fmt: skip
+
+
+@inline
+def lane_derivative(s, u, P, d, j):
+    """dX/dt (NX-tuple) of one lane (arguments as rotorlab.dynamics.body.lane_derivative)."""
+    wx, wy, wz = s[S_RATE], s[S_RATE + 1], s[S_RATE + 2]
+    sf, cf, st, ct, sp, cp = euler_trig(s)
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_entries(sf, cf, st, ct, sp, cp)
+    U1, U2, U3, U4, obar = rotor_wrench(s, P, d, j)
+    x0, x1, x2, v0, v1, v2 = translation_world(s, r00, r01, r02, r10, r11, r12, r20, r21, r22, U1, P, d, j)
+    a0, a1, a2, a3 = euler_kinematics(sf, cf, st, ct, wx, wy, wz)
+    p0, p1, p2 = body_rate_dot(s, U2, U3, U4, obar, P, d, j)
+    m0, m1, m2, m3 = motor_lag(s, u, P, j)
+    return x0, x1, x2, a0, a1, a2, a3, v0, v1, v2, p0, p1, p2, m0, m1, m2, m3
+
+
+@inline
+def lane_canonical(s):
+    """The canonical 12-state (tuple) of one lane's state s (NX-tuple)."""
+    return canonical_of(s, False, True, False)
 
 
 @block_jit
 def derivative(X, U, P, D, OUT):
     """dX/dt of a block (arguments as rotorlab.dynamics.body.derivative)."""
     for j in range(X.shape[1]):
-        wx, wy, wz = X[S_RATE, j], X[S_RATE + 1, j], X[S_RATE + 2, j]
-        sf, cf, st, ct, sp, cp = euler_trig(X, j)
-        r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_entries(sf, cf, st, ct, sp, cp)
-        U1, U2, U3, U4, obar = rotor_wrench(X, P, D, j)
-        translation_world(X, r00, r01, r02, r10, r11, r12, r20, r21, r22, U1, P, D, j, OUT)
-        euler_kinematics(sf, cf, st, ct, wx, wy, wz, j, OUT)
-    for j in range(X.shape[1]):  # a second lane loop: see rotorlab.dynamics.jit
-        body_rotation_and_motors(X, U, P, D, j, OUT)
+        put_state(OUT, j, lane_derivative(state_of(X, j), speeds_of(U, j), P, dist_of(D, j), j))
 
 
 @block_jit

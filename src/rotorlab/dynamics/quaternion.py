@@ -15,51 +15,57 @@ from ..layout import (
     P_INV_MASS,
     P_MASS,
     S_ATT,
-    S_POS,
     S_RATE,
     S_VEL,
 )
-from .common import (
-    body_rotation_and_motors,
-    quaternion_entries,
-    rotor_wrench,
-)
-from .coordinates import canonical_lanes, project_lanes, status_lanes
+from .common import body_rate_dot, inline, motor_lag, quaternion_entries, rotor_wrench
+from .coordinates import canonical_lanes, canonical_of, project_lanes, status_lanes
 from .jit import block_jit
+from .lane import dist_of, put_state, speeds_of, state_of
+
+
+@inline
+def lane_derivative(s, u, P, d, j):
+    """dX/dt (NX-tuple) of one lane (arguments as rotorlab.dynamics.body.lane_derivative)."""
+    q0, q1, q2, q3 = s[S_ATT], s[S_ATT + 1], s[S_ATT + 2], s[S_ATT + 3]
+    vu, vv, vw = s[S_VEL], s[S_VEL + 1], s[S_VEL + 2]
+    wx, wy, wz = s[S_RATE], s[S_RATE + 1], s[S_RATE + 2]
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = quaternion_entries(q0, q1, q2, q3)
+    m = P[P_MASS, j]
+    inv_m = P[P_INV_MASS, j]
+    U1, U2, U3, U4, obar = rotor_wrench(s, P, d, j)
+    xd = r00 * vu + r01 * vv + r02 * vw
+    yd = r10 * vu + r11 * vv + r12 * vw
+    zd = r20 * vu + r21 * vv + r22 * vw
+    fwx = -P[P_DRAG, j] * (xd - d[D_WIND_W]) + d[D_FORCE_W]
+    fwy = -P[P_DRAG + 1, j] * (yd - d[D_WIND_W + 1]) + d[D_FORCE_W + 1]
+    fwz = -m * P[P_G, j] - P[P_DRAG + 2, j] * (zd - d[D_WIND_W + 2]) + d[D_FORCE_W + 2]
+    fbx = r00 * fwx + r10 * fwy + r20 * fwz + d[D_FORCE_B]
+    fby = r01 * fwx + r11 * fwy + r21 * fwz + d[D_FORCE_B + 1]
+    fbz = r02 * fwx + r12 * fwy + r22 * fwz + d[D_FORCE_B + 2] + U1
+    p0, p1, p2 = body_rate_dot(s, U2, U3, U4, obar, P, d, j)
+    m0, m1, m2, m3 = motor_lag(s, u, P, j)
+    return (
+        xd, yd, zd,
+        0.5 * (-q1 * wx - q2 * wy - q3 * wz), 0.5 * (q0 * wx + q2 * wz - q3 * wy),
+        0.5 * (q0 * wy + q3 * wx - q1 * wz), 0.5 * (q0 * wz + q1 * wy - q2 * wx),
+        fbx * inv_m - (wy * vw - wz * vv), fby * inv_m - (wz * vu - wx * vw),
+        fbz * inv_m - (wx * vv - wy * vu),
+        p0, p1, p2, m0, m1, m2, m3,
+    )  # fmt: skip
+
+
+@inline
+def lane_canonical(s):
+    """The canonical 12-state (tuple) of one lane's state s (NX-tuple)."""
+    return canonical_of(s, True, False, False)
 
 
 @block_jit
 def derivative(X, U, P, D, OUT):
     """dX/dt of a block (arguments as rotorlab.dynamics.body.derivative)."""
     for j in range(X.shape[1]):
-        q0, q1, q2, q3 = X[S_ATT, j], X[S_ATT + 1, j], X[S_ATT + 2, j], X[S_ATT + 3, j]
-        u, v, w = X[S_VEL, j], X[S_VEL + 1, j], X[S_VEL + 2, j]
-        wx, wy, wz = X[S_RATE, j], X[S_RATE + 1, j], X[S_RATE + 2, j]
-        r00, r01, r02, r10, r11, r12, r20, r21, r22 = quaternion_entries(q0, q1, q2, q3)
-        m = P[P_MASS, j]
-        inv_m = P[P_INV_MASS, j]
-        U1, U2, U3, U4, obar = rotor_wrench(X, P, D, j)
-        xd = r00 * u + r01 * v + r02 * w
-        yd = r10 * u + r11 * v + r12 * w
-        zd = r20 * u + r21 * v + r22 * w
-        fwx = -P[P_DRAG, j] * (xd - D[D_WIND_W, j]) + D[D_FORCE_W, j]
-        fwy = -P[P_DRAG + 1, j] * (yd - D[D_WIND_W + 1, j]) + D[D_FORCE_W + 1, j]
-        fwz = -m * P[P_G, j] - P[P_DRAG + 2, j] * (zd - D[D_WIND_W + 2, j]) + D[D_FORCE_W + 2, j]
-        fbx = r00 * fwx + r10 * fwy + r20 * fwz + D[D_FORCE_B, j]
-        fby = r01 * fwx + r11 * fwy + r21 * fwz + D[D_FORCE_B + 1, j]
-        fbz = r02 * fwx + r12 * fwy + r22 * fwz + D[D_FORCE_B + 2, j] + U1
-        OUT[S_POS, j] = xd
-        OUT[S_POS + 1, j] = yd
-        OUT[S_POS + 2, j] = zd
-        OUT[S_ATT, j] = 0.5 * (-q1 * wx - q2 * wy - q3 * wz)
-        OUT[S_ATT + 1, j] = 0.5 * (q0 * wx + q2 * wz - q3 * wy)
-        OUT[S_ATT + 2, j] = 0.5 * (q0 * wy + q3 * wx - q1 * wz)
-        OUT[S_ATT + 3, j] = 0.5 * (q0 * wz + q1 * wy - q2 * wx)
-        OUT[S_VEL, j] = fbx * inv_m - (wy * w - wz * v)
-        OUT[S_VEL + 1, j] = fby * inv_m - (wz * u - wx * w)
-        OUT[S_VEL + 2, j] = fbz * inv_m - (wx * v - wy * u)
-    for j in range(X.shape[1]):  # a second lane loop: see rotorlab.dynamics.jit
-        body_rotation_and_motors(X, U, P, D, j, OUT)
+        put_state(OUT, j, lane_derivative(state_of(X, j), speeds_of(U, j), P, dist_of(D, j), j))
 
 
 @block_jit

@@ -34,11 +34,8 @@ from ..layout import (
     C_V,
     C_W,
     C_Z,
-    D_FORCE_B,
     D_ROTOR_LOSS,
-    D_TORQUE_B,
     D_WIND_W,
-    ND,
     P_AERO,
     P_GE_FLOOR,
     P_GE_K,
@@ -47,6 +44,7 @@ from ..layout import (
 )
 from .common import inline, rotation_entries
 from .jit import block_jit
+from .lane import add_body_wrench, canonical_row_of, dist_of, put_dist, speeds_of
 from .trig import sincos
 
 
@@ -63,22 +61,23 @@ def ground_gain(z, P, j):
 
 
 @inline
-def air_velocity_b(C, D, j):
-    """The body-axis velocity relative to the air, V_b - R^T wind_w [m/s] (3 scalars)."""
-    sf, cf = sincos(C[C_PHI, j])
-    st, ct = sincos(C[C_THETA, j])
-    sp, cp = sincos(C[C_PSI, j])
+def air_velocity_b(c, d):
+    """The body-axis velocity relative to the air, V_b - R^T wind_w [m/s] (3 scalars), of a
+    lane's canonical state c (12-tuple) and disturbance d (ND-tuple)."""
+    sf, cf = sincos(c[C_PHI])
+    st, ct = sincos(c[C_THETA])
+    sp, cp = sincos(c[C_PSI])
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_entries(sf, cf, st, ct, sp, cp)
-    wx, wy, wz = D[D_WIND_W, j], D[D_WIND_W + 1, j], D[D_WIND_W + 2, j]
+    wx, wy, wz = d[D_WIND_W], d[D_WIND_W + 1], d[D_WIND_W + 2]
     return (
-        C[C_U, j] - (r00 * wx + r10 * wy + r20 * wz),
-        C[C_V, j] - (r01 * wx + r11 * wy + r21 * wz),
-        C[C_W, j] - (r02 * wx + r12 * wy + r22 * wz),
+        c[C_U] - (r00 * wx + r10 * wy + r20 * wz),
+        c[C_V] - (r01 * wx + r11 * wy + r21 * wz),
+        c[C_W] - (r02 * wx + r12 * wy + r22 * wz),
     )
 
 
 @inline
-def rotor_terms(ax, ay, az, p, q, r, om, keep, P, D, i, j):
+def rotor_terms(ax, ay, az, p, q, r, om, keep, P, i, j):
     """(F (3) [N], M (3) [N m]) of rotor i about the centre of mass: its H-force, inflow and
     translational lift acting at r_i, and its flapping moment; ``keep`` = 1 - l_i."""
     k = P_ROTOR_POS + 3 * i
@@ -97,47 +96,52 @@ def rotor_terms(ax, ay, az, p, q, r, om, keep, P, D, i, j):
     return fx, fy, fz, mx, my, mz
 
 
+@inline
+def lane_wrench(c, w, P, d, j):
+    """The rotor-aerodynamics, parasitic-drag and ground-effect body force [N] and torque [N m]
+    (6 scalars) of a lane: c its canonical state (12-tuple), w its rotor speeds [rad/s]
+    (4-tuple), P (NP, L) the parameters, d its disturbance (ND-tuple: wind, rotor losses)."""
+    ax, ay, az = air_velocity_b(c, d)
+    p, q, r = c[C_P], c[C_Q], c[C_R]
+    speed = np.sqrt(ax * ax + ay * ay + az * az)
+    fx = -speed * P[P_AERO + 4, j] * ax
+    fy = -speed * P[P_AERO + 5, j] * ay
+    fz = -speed * P[P_AERO + 6, j] * az
+    # the ground effect's share of the rotors' thrust and moments, (gain - 1) U1..U3
+    k0 = 1.0 - d[D_ROTOR_LOSS]
+    k1 = 1.0 - d[D_ROTOR_LOSS + 1]
+    k2 = 1.0 - d[D_ROTOR_LOSS + 2]
+    k3 = 1.0 - d[D_ROTOR_LOSS + 3]
+    w0 = w[0] * w[0] * k0
+    w1 = w[1] * w[1] * k1
+    w2 = w[2] * w[2] * k2
+    w3 = w[3] * w[3] * k3
+    M = P_MIX
+    u0 = 0.0 + P[M, j] * w0 + P[M + 1, j] * w1 + P[M + 2, j] * w2 + P[M + 3, j] * w3
+    u1 = 0.0 + P[M + 4, j] * w0 + P[M + 5, j] * w1 + P[M + 6, j] * w2 + P[M + 7, j] * w3
+    u2 = 0.0 + P[M + 8, j] * w0 + P[M + 9, j] * w1 + P[M + 10, j] * w2 + P[M + 11, j] * w3
+    extra = ground_gain(c[C_Z], P, j) - 1.0
+    fz += extra * u0
+    mx = extra * u1
+    my = extra * u2
+    mz = 0.0
+    a, b, e, f, g, h = rotor_terms(ax, ay, az, p, q, r, w[0], k0, P, 0, j)
+    fx, fy, fz, mx, my, mz = fx + a, fy + b, fz + e, mx + f, my + g, mz + h
+    a, b, e, f, g, h = rotor_terms(ax, ay, az, p, q, r, w[1], k1, P, 1, j)
+    fx, fy, fz, mx, my, mz = fx + a, fy + b, fz + e, mx + f, my + g, mz + h
+    a, b, e, f, g, h = rotor_terms(ax, ay, az, p, q, r, w[2], k2, P, 2, j)
+    fx, fy, fz, mx, my, mz = fx + a, fy + b, fz + e, mx + f, my + g, mz + h
+    a, b, e, f, g, h = rotor_terms(ax, ay, az, p, q, r, w[3], k3, P, 3, j)
+    fx, fy, fz, mx, my, mz = fx + a, fy + b, fz + e, mx + f, my + g, mz + h
+    return fx, fy, fz, mx, my, mz
+
+
 @block_jit
 def add_wrench(C, W, P, D, DA):
     """DA (ND, L) = D (ND, L) with the rotor-aerodynamics, parasitic-drag and ground-effect
     body force [N] and torque [N m] added to its D_FORCE_B and D_TORQUE_B rows; C (NC, L) the
     canonical state, W (4, L) the rotor speeds [rad/s], P (NP, L) the parameters."""
     for j in range(C.shape[1]):
-        for n in range(ND):
-            DA[n, j] = D[n, j]
-    for j in range(C.shape[1]):
-        ax, ay, az = air_velocity_b(C, D, j)
-        p, q, r = C[C_P, j], C[C_Q, j], C[C_R, j]
-        speed = np.sqrt(ax * ax + ay * ay + az * az)
-        fx = -speed * P[P_AERO + 4, j] * ax
-        fy = -speed * P[P_AERO + 5, j] * ay
-        fz = -speed * P[P_AERO + 6, j] * az
-        # the ground effect's share of the rotors' thrust and moments, (gain - 1) U1..U3
-        u0 = 0.0
-        u1 = 0.0
-        u2 = 0.0
-        for i in range(4):
-            w2 = W[i, j] * W[i, j] * (1.0 - D[D_ROTOR_LOSS + i, j])
-            u0 += P[P_MIX + i, j] * w2
-            u1 += P[P_MIX + 4 + i, j] * w2
-            u2 += P[P_MIX + 8 + i, j] * w2
-        extra = ground_gain(C[C_Z, j], P, j) - 1.0
-        fz += extra * u0
-        mx = extra * u1
-        my = extra * u2
-        mz = 0.0
-        for i in range(4):
-            keep = 1.0 - D[D_ROTOR_LOSS + i, j]
-            a, b, c, d, e, f = rotor_terms(ax, ay, az, p, q, r, W[i, j], keep, P, D, i, j)
-            fx += a
-            fy += b
-            fz += c
-            mx += d
-            my += e
-            mz += f
-        DA[D_FORCE_B, j] = D[D_FORCE_B, j] + fx
-        DA[D_FORCE_B + 1, j] = D[D_FORCE_B + 1, j] + fy
-        DA[D_FORCE_B + 2, j] = D[D_FORCE_B + 2, j] + fz
-        DA[D_TORQUE_B, j] = D[D_TORQUE_B, j] + mx
-        DA[D_TORQUE_B + 1, j] = D[D_TORQUE_B + 1, j] + my
-        DA[D_TORQUE_B + 2, j] = D[D_TORQUE_B + 2, j] + mz
+        d = dist_of(D, j)
+        fx, fy, fz, mx, my, mz = lane_wrench(canonical_row_of(C, j), speeds_of(W, j), P, d, j)
+        put_dist(DA, j, add_body_wrench(d, fx, fy, fz, mx, my, mz))

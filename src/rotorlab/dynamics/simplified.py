@@ -7,51 +7,58 @@ the drag option acts as in lecture eq 52 (corrected).
 
 from __future__ import annotations
 
-from ..layout import D_TORQUE_B, P_ARM, P_DRAG, S_ATT, S_RATE
+from ..layout import D_TORQUE_B, P_ARM, P_DRAG, S_RATE
 from .common import euler_trig, inline, inverse_inertia, motor_lag, rotation_entries, rotor_wrench
-from .coordinates import canonical_lanes, project_lanes, status_lanes
+from .coordinates import canonical_lanes, canonical_of, project_lanes, status_lanes
 from .hybrid import translation_world
 from .jit import block_jit
+from .lane import dist_of, put_state, speeds_of, state_of
 
 
 @inline
-def euler_acceleration(X, U2, U3, U4, P, D, j, OUT):
-    """phi_dd, theta_dd, psi_dd = J^-1 (U + tau_drag(Theta_dot) + tau_dist) of lane j into OUT."""
-    fd, td, pd = X[S_RATE, j], X[S_RATE + 1, j], X[S_RATE + 2, j]
-    OUT[S_ATT, j] = fd
-    OUT[S_ATT + 1, j] = td
-    OUT[S_ATT + 2, j] = pd
-    OUT[S_ATT + 3, j] = 0.0 * fd
+def euler_acceleration(s, U2, U3, U4, P, d, j):
+    """(phi_dd, theta_dd, psi_dd) = J^-1 (U + tau_drag(Theta_dot) + tau_dist) of a lane."""
+    fd, td, pd = s[S_RATE], s[S_RATE + 1], s[S_RATE + 2]
     L = P[P_ARM, j]
     dx = -P[P_DRAG + 3, j] * L * fd
     dy = -P[P_DRAG + 4, j] * L * td
     dz = -P[P_DRAG + 5, j] * pd
     tb = D_TORQUE_B
-    a0, a1, a2 = inverse_inertia(U2 + dx + D[tb, j], U3 + dy + D[tb + 1, j], U4 + dz + D[tb + 2, j], P, j)
-    OUT[S_RATE, j] = a0
-    OUT[S_RATE + 1, j] = a1
-    OUT[S_RATE + 2, j] = a2
+    return inverse_inertia(U2 + dx + d[tb], U3 + dy + d[tb + 1], U4 + dz + d[tb + 2], P, j)
 
 
 @inline
-def euler_rotation_and_motors(X, U, P, D, j, OUT):
-    """Euler accelerations and motors of lane j into OUT (the second lane loop of the models
-    with Euler rates)."""
-    U1, U2, U3, U4, _ = rotor_wrench(X, P, D, j)
-    euler_acceleration(X, U2, U3, U4, P, D, j, OUT)
-    motor_lag(X, U, P, j, OUT)
+def euler_rates_and_motors(s, u, U2, U3, U4, P, d, j):
+    """The rows of the models with Euler rates after translation: attitude (the Euler rates
+    themselves, the fourth slot zero), Euler accelerations and motors (11 values)."""
+    fd, td, pd = s[S_RATE], s[S_RATE + 1], s[S_RATE + 2]
+    e0, e1, e2 = euler_acceleration(s, U2, U3, U4, P, d, j)
+    m0, m1, m2, m3 = motor_lag(s, u, P, j)
+    return fd, td, pd, 0.0 * fd, e0, e1, e2, m0, m1, m2, m3
+
+
+@inline
+def lane_derivative(s, u, P, d, j):
+    """dX/dt (NX-tuple) of one lane (arguments as rotorlab.dynamics.body.lane_derivative)."""
+    sf, cf, st, ct, sp, cp = euler_trig(s)
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_entries(sf, cf, st, ct, sp, cp)
+    U1, U2, U3, U4, _ = rotor_wrench(s, P, d, j)
+    x0, x1, x2, v0, v1, v2 = translation_world(s, r00, r01, r02, r10, r11, r12, r20, r21, r22, U1, P, d, j)
+    a0, a1, a2, a3, e0, e1, e2, m0, m1, m2, m3 = euler_rates_and_motors(s, u, U2, U3, U4, P, d, j)
+    return x0, x1, x2, a0, a1, a2, a3, v0, v1, v2, e0, e1, e2, m0, m1, m2, m3
+
+
+@inline
+def lane_canonical(s):
+    """The canonical 12-state (tuple) of one lane's state s (NX-tuple)."""
+    return canonical_of(s, False, True, True)
 
 
 @block_jit
 def derivative(X, U, P, D, OUT):
     """dX/dt of a block (arguments as rotorlab.dynamics.body.derivative)."""
     for j in range(X.shape[1]):
-        sf, cf, st, ct, sp, cp = euler_trig(X, j)
-        r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_entries(sf, cf, st, ct, sp, cp)
-        U1, U2, U3, U4, _ = rotor_wrench(X, P, D, j)
-        translation_world(X, r00, r01, r02, r10, r11, r12, r20, r21, r22, U1, P, D, j, OUT)
-    for j in range(X.shape[1]):  # a second lane loop: see rotorlab.dynamics.jit
-        euler_rotation_and_motors(X, U, P, D, j, OUT)
+        put_state(OUT, j, lane_derivative(state_of(X, j), speeds_of(U, j), P, dist_of(D, j), j))
 
 
 @block_jit

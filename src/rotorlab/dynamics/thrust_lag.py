@@ -7,8 +7,10 @@ holds its thrust is u_i = C_T Omega_cmd_i^2 / K (in [0, 1] over the speed range,
 is that of full PWM), so K u_i = C_T Omega_cmd_i^2. The rotor speed the models see (thrust
 and reaction torque, gyroscopic torque) is Omega_i = sqrt(T_i / C_T).
 
-Block arrays as in the models: X (NX, L) states, U (4, L) rotor speed commands [rad/s],
-P (NP, L) parameters, OUT (NX, L) derivative; x a motor state [N], om a rotor speed [rad/s].
+The flight kernel gives the model the lane's state with the thrusts seen as rotor speeds
+(:func:`lane_view`) and puts the thrust lag into the model's motor rows (:func:`lane_rows`);
+x a motor state [N], om a rotor speed [rad/s], s, u, k a lane's state, rotor speed commands
+[rad/s] and derivative (rotorlab.dynamics.lane), P (NP, L) parameters, j the lane.
 """
 
 from __future__ import annotations
@@ -17,10 +19,7 @@ import numpy as np
 
 from ..layout import P_CT, P_INV_CT, P_INV_TAU, S_ROTOR
 from .common import inline
-from .jit import block_jit
-
-#: the kernel gives the model speed_view(X) and overwrites the motor rows with motor_rows
-MODEL_ROWS = False
+from .lane import with_rotors
 
 
 @inline
@@ -35,27 +34,29 @@ def state_of_speed(om, P, j):
     return P[P_CT, j] * om * om
 
 
-@block_jit
-def speed_view(X, P, XV):
-    """XV (NX, L) = X with the thrusts of the motor slots replaced by rotor speeds."""
-    for n in range(X.shape[0]):
-        for j in range(X.shape[1]):
-            XV[n, j] = X[n, j]
-    for j in range(X.shape[1]):
-        inv_ct = P[P_INV_CT, j]
-        XV[S_ROTOR, j] = np.sqrt(max(X[S_ROTOR, j], 0.0) * inv_ct)
-        XV[S_ROTOR + 1, j] = np.sqrt(max(X[S_ROTOR + 1, j], 0.0) * inv_ct)
-        XV[S_ROTOR + 2, j] = np.sqrt(max(X[S_ROTOR + 2, j], 0.0) * inv_ct)
-        XV[S_ROTOR + 3, j] = np.sqrt(max(X[S_ROTOR + 3, j], 0.0) * inv_ct)
+@inline
+def lane_view(s, P, j):
+    """The lane state s (NX-tuple) as the model sees it: its motor slots' thrusts as rotor speeds."""
+    inv_ct = P[P_INV_CT, j]
+    return with_rotors(
+        s,
+        np.sqrt(max(s[S_ROTOR], 0.0) * inv_ct),
+        np.sqrt(max(s[S_ROTOR + 1], 0.0) * inv_ct),
+        np.sqrt(max(s[S_ROTOR + 2], 0.0) * inv_ct),
+        np.sqrt(max(s[S_ROTOR + 3], 0.0) * inv_ct),
+    )
 
 
-@block_jit
-def motor_rows(X, U, P, OUT):
-    """The thrust lag into the motor rows of OUT: T_i_dot = w (C_T Omega_cmd_i^2 - T_i)."""
-    for j in range(X.shape[1]):
-        w = P[P_INV_TAU, j]
-        ct = P[P_CT, j]
-        OUT[S_ROTOR, j] = (ct * U[0, j] * U[0, j] - X[S_ROTOR, j]) * w
-        OUT[S_ROTOR + 1, j] = (ct * U[1, j] * U[1, j] - X[S_ROTOR + 1, j]) * w
-        OUT[S_ROTOR + 2, j] = (ct * U[2, j] * U[2, j] - X[S_ROTOR + 2, j]) * w
-        OUT[S_ROTOR + 3, j] = (ct * U[3, j] * U[3, j] - X[S_ROTOR + 3, j]) * w
+@inline
+def lane_rows(s, u, P, j, k):
+    """The model's derivative k (NX-tuple) of the lane with the thrust lag in its motor rows:
+    T_i_dot = w (C_T Omega_cmd_i^2 - T_i) (s the lane state, u its rotor speed commands)."""
+    w = P[P_INV_TAU, j]
+    ct = P[P_CT, j]
+    return with_rotors(
+        k,
+        (ct * u[0] * u[0] - s[S_ROTOR]) * w,
+        (ct * u[1] * u[1] - s[S_ROTOR + 1]) * w,
+        (ct * u[2] * u[2] - s[S_ROTOR + 2]) * w,
+        (ct * u[3] * u[3] - s[S_ROTOR + 3]) * w,
+    )

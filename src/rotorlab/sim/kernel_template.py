@@ -33,6 +33,8 @@ import numpy as np
 from numba import njit
 
 from rotorlab.dynamics import actuation as _actuation
+from rotorlab.dynamics.jit import block_jit, lane_step
+from rotorlab.dynamics.lane import add_body_wrench, axpy, dist_of, put_state, rk4_sum, speeds_of, state_of
 from rotorlab.dynamics.rotor_aero import ground_gain
 from rotorlab.layout import (
     BS_STATUS,
@@ -80,7 +82,6 @@ STOP_CHECK_STEPS = 256
 _model = importlib.import_module(MODEL_MODULE)
 _motor = importlib.import_module(MOTOR_MODULE)
 _sensors = importlib.import_module(SENSOR_MODULE)
-model_derivative = _model.derivative
 motor_speed = _motor.rotor_speed
 motor_state = _motor.state_of_speed
 to_canonical = _model.to_canonical
@@ -88,7 +89,7 @@ project = _model.project
 state_status = _model.status
 control_update = importlib.import_module(CONTROL_MODULE).update
 actuate = getattr(_actuation, ACTUATION)
-stage, rk4_update, euler_update, copy = steps.stage, steps.rk4_update, steps.euler_update, steps.copy
+copy = steps.copy
 RK4 = INTEGRATOR == "rk4"
 sensors_start, sensors_due, sensors_sample = _sensors.start, _sensors.due, _sensors.sample
 record_sensors = _sensors.record
@@ -113,42 +114,34 @@ battery_start, battery_solve, battery_advance = _battery.start, _battery.solve, 
 battery_reset, record_battery = _battery.reset_lane, _battery.record
 NB_B = _battery.NB
 
-if _motor.MODEL_ROWS:
-    plant_derivative = model_derivative  # the motor state is the rotor speed: the model's own rows
-else:
-    speed_view = _motor.speed_view
-    motor_rows = _motor.motor_rows
+lane_model = _model.lane_derivative
+lane_canonical = _model.lane_canonical
+motor_view, motor_rows = _motor.lane_view, _motor.lane_rows
 
-    @njit(cache=True, _nrt=True)  # it allocates; said outright, else a caller's _nrt=False is inherited
-    def plant_derivative(X, U, P, D, OUT):
-        """dX/dt of a block whose motor slots are not rotor speeds: the model sees them as
-        speeds (speed_view), then the motor writes its own rows."""
-        XV = np.empty_like(X)
-        speed_view(X, P, XV)
-        model_derivative(XV, U, P, D, OUT)
-        motor_rows(X, U, P, OUT)
+
+@lane_step
+def lane_rates(s, u, P, d, j):
+    """dX/dt (NX-tuple) of one lane (rotorlab.dynamics.lane: s its state, u its rotor speed
+    commands, d its disturbance): the model sees the motor states as rotor speeds, and the
+    motor writes its own rows."""
+    return motor_rows(s, u, P, j, lane_model(motor_view(s, P, j), u, P, d, j))
 
 
 if AERODYNAMIC:
-    from rotorlab.dynamics.rotor_aero import add_wrench as _aero_wrench
+    from rotorlab.dynamics.rotor_aero import lane_wrench as _aero_wrench
 
-    @njit(cache=True, _nrt=True)  # it allocates
-    def derivative(X, U, P, D, OUT):
-        """dX/dt of a block with the rotor aerodynamics and ground effect: their body force
-        and torque, from the canonical state and the rotor speeds, added to the disturbance
+    _without_aero = lane_rates
+
+    @lane_step
+    def lane_rates(s, u, P, d, j):
+        """dX/dt of a lane with the rotor aerodynamics and ground effect: their body force and
+        torque, from the canonical state and the rotor speeds, added to the disturbance
         columns the model reads (rotorlab.dynamics.rotor_aero)."""
-        L = X.shape[1]
-        CA = np.empty((NC, L))
-        W = np.empty((4, L))
-        DA = np.empty_like(D)
-        to_canonical(X, CA)
-        for j in range(L):
-            for m in range(4):
-                W[m, j] = motor_speed(X[S_ROTOR + m, j], P, j)
-        _aero_wrench(CA, W, P, D, DA)
-        plant_derivative(X, U, P, DA, OUT)
-else:
-    derivative = plant_derivative
+        v = motor_view(s, P, j)
+        w = (v[S_ROTOR], v[S_ROTOR + 1], v[S_ROTOR + 2], v[S_ROTOR + 3])
+        fx, fy, fz, mx, my, mz = _aero_wrench(lane_canonical(s), w, P, d, j)
+        return _without_aero(s, u, P, add_body_wrench(d, fx, fy, fz, mx, my, mz), j)
+
 
 #: the ground contact model (rotorlab.dynamics.ground_contact) in this shape
 CONTACT_ON = CONTACT == "on"
@@ -159,47 +152,49 @@ NP_SHAPE = (NP if BATTERED else P_BATTERY_FIRST if CONTACT_ON else P_CONTACT_FIR
 assert P_AERO_FIRST < P_CONTACT_FIRST < P_BATTERY_FIRST < NP
 
 if CONTACT_ON:
-    from rotorlab.dynamics.ground_contact import add_wrench as _contact_wrench
+    from rotorlab.dynamics.ground_contact import lane_wrench as _contact_wrench
 
-    _free_derivative = derivative
+    _free_rates = lane_rates
 
-    @njit(cache=True, _nrt=True)  # it allocates
-    def derivative(X, U, P, D, OUT):
-        """dX/dt of a block on the compliant floor: the contact points' body force and torque,
+    @lane_step
+    def lane_rates(s, u, P, d, j):
+        """dX/dt of a lane on the compliant floor: the contact points' body force and torque,
         from the canonical state, added to the disturbance columns the rest of the derivative
         reads (rotorlab.dynamics.ground_contact)."""
-        L = X.shape[1]
-        CC = np.empty((NC, L))
-        DC = np.empty_like(D)
-        to_canonical(X, CC)
-        _contact_wrench(CC, P, D, DC)
-        _free_derivative(X, U, P, DC, OUT)
+        fx, fy, fz, mx, my, mz = _contact_wrench(lane_canonical(s), P, j)
+        return _free_rates(s, u, P, add_body_wrench(d, fx, fy, fz, mx, my, mz), j)
 
 
-@njit(cache=True, _nrt=False)
-def _rk4_step(X, XT, K1, K2, K3, K4, OMEGA, P, D, h):
-    """One RK4 step of the block X (NX, L) by h [s], inputs held; XT, K1..K4 work arrays."""
-    derivative(X, OMEGA, P, D, K1)
-    stage(X, K1, h * 0.5, XT)
-    derivative(XT, OMEGA, P, D, K2)
-    stage(X, K2, h * 0.5, XT)
-    derivative(XT, OMEGA, P, D, K3)
-    stage(X, K3, h * 1.0, XT)
-    derivative(XT, OMEGA, P, D, K4)
-    rk4_update(X, K1, K2, K3, K4, h)
+@block_jit
+def derivative(X, U, P, D, OUT):
+    """dX/dt (NX, L) of a block of this shape into OUT: X (NX, L) states, U (4, L) rotor speed
+    commands [rad/s], P (NP, L) parameters, D (ND, L) disturbances."""
+    for j in range(X.shape[1]):
+        put_state(OUT, j, lane_rates(state_of(X, j), speeds_of(U, j), P, dist_of(D, j), j))
 
 
-@njit(cache=True, _nrt=False)
-def _euler_step(X, XT, K1, K2, K3, K4, OMEGA, P, D, h):
-    """One explicit Euler step (arguments as the RK4 step)."""
-    derivative(X, OMEGA, P, D, K1)
-    euler_update(X, K1, h)
+@block_jit
+def plant_step(X, XN, OMEGA, P, D, h):
+    """XN (NX, L) = the block X (NX, L) one step of h [s] on, by the shape's integrator (RK4
+    or explicit Euler), the rotor speed commands OMEGA (4, L) and disturbances D (ND, L)
+    held. Each lane is loaded once and its stages stay in registers: the four derivatives
+    of RK4 are one lane loop, summed in the textbook tableau's order (x + (h a) k for a
+    stage, x + h (k1 / 6 + k2 / 3 + k3 / 3 + k4 / 6) for the step)."""
+    for j in range(X.shape[1]):
+        s = state_of(X, j)
+        u = speeds_of(OMEGA, j)
+        d = dist_of(D, j)
+        k1 = lane_rates(s, u, P, d, j)
+        if RK4:
+            k2 = lane_rates(axpy(s, k1, h * 0.5), u, P, d, j)
+            k3 = lane_rates(axpy(s, k2, h * 0.5), u, P, d, j)
+            k4 = lane_rates(axpy(s, k3, h * 1.0), u, P, d, j)
+            put_state(XN, j, rk4_sum(s, k1, k2, k3, k4, h))
+        else:
+            put_state(XN, j, axpy(s, k1, h))
 
 
-plant_step = _rk4_step if RK4 else _euler_step
-
-
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def control_step(X, C, REF, G, INTEG, INTEG_NEW, P, dt_ctrl, REQ, ATT, OMEGA, THR, SAT):
     """One controller update of a block, the one shared by the kernel, the adaptive
     integrator and the closed-loop analysis: measure (C = canonical state of X), run the
@@ -211,7 +206,7 @@ def control_step(X, C, REF, G, INTEG, INTEG_NEW, P, dt_ctrl, REQ, ATT, OMEGA, TH
     control_on(X, C, REF, G, INTEG, INTEG_NEW, P, dt_ctrl, REQ, ATT, OMEGA, THR, SAT)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def control_on(X, C, REF, G, INTEG, INTEG_NEW, P, dt_ctrl, REQ, ATT, OMEGA, THR, SAT):
     """The controller update of :func:`control_step` on the canonical state C it is given
     (the true state, or an estimator's view of it)."""
@@ -247,7 +242,7 @@ def battery_draw(X, P, D, WB, BAT):
     battery_solve(WB, P, D, BAT)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def record_row(out, lo, L, row, X, C, P, D, OMEGA, THR, REQ, ATT, SAT, alive):
     """Output row ``row`` of every live lane: canonical state, rotor speeds, the wrench
     they give (A [(1 - l_i) Omega_i^2], with the faults' thrust losses l_i of this step's
@@ -299,13 +294,13 @@ def keep_end(out, lo, L, X, INTEG, SB, HOLD, E):
 @njit(cache=True)
 def block_arrays(L):
     """The work arrays of a block of L lanes (uninitialised; fly_block sets what it reads):
-    state, parameters, gains, the RK4 stages, canonical state, references, disturbance,
+    state, parameters, gains, the next state, canonical state, references, disturbance,
     controller state, commands, flags, the sensors', the estimator's and the battery's rows. A batch
     allocates them once and reuses them block after block (a flight of a few steps, an
     environment step, would otherwise spend its time allocating)."""
     return (
-        np.empty((NX, L)), np.zeros((NP, L)), np.empty((NG, L)), np.empty((NX, L)), np.empty((NX, L)),
-        np.empty((NX, L)), np.empty((NX, L)), np.empty((NX, L)), np.empty((NC, L)), np.empty((NR, L)),
+        np.empty((NX, L)), np.zeros((NP, L)), np.empty((NG, L)), np.empty((NX, L)), np.empty((NC, L)),
+        np.empty((NR, L)),
         np.empty((ND, L)), np.empty((NI, L)), np.empty((NI, L)), np.empty((4, L)), np.empty((4, L)),
         np.empty((4, L)), np.empty((4, L)), np.empty((4, L), dtype=np.uint8), np.empty(L, dtype=np.int64),
         np.empty(L, dtype=np.bool_), np.empty((NSP_S, L)), np.empty((NB_S, L)),
@@ -322,7 +317,7 @@ def fly_block(b, x0, integ0, params, gains, refs, dist, dt, n_steps, ctrl_every,
     N = x0.shape[0]
     lo = b * LANES
     L = min(LANES, N - lo)
-    (X, P, G, XT, K1, K2, K3, K4, C, REF, D, INTEG, INTEG_NEW, OMEGA, THR, REQ, ATT, SAT, ST, alive, SP, SB,
+    (X, P, G, XT, C, REF, D, INTEG, INTEG_NEW, OMEGA, THR, REQ, ATT, SAT, ST, alive, SP, SB,
      KEY, HOLD, E, EP, CE, WB, BAT) = work  # fmt: skip
     for j in range(L):
         i = lo + j
@@ -368,13 +363,13 @@ def fly_block(b, x0, integ0, params, gains, refs, dist, dt, n_steps, ctrl_every,
             for n in range(NE_E):
                 E[n, j] = sens.e0[lo + j, n]
     fly_lanes(lo, L, x0, refs, dist, dt, n_steps, ctrl_every, record_every, out, stop, sens,
-              X, P, G, XT, K1, K2, K3, K4, C, REF, D, INTEG, INTEG_NEW, OMEGA, THR, REQ, ATT, SAT, ST,
+              X, P, G, XT, C, REF, D, INTEG, INTEG_NEW, OMEGA, THR, REQ, ATT, SAT, ST,
               alive, SP, SB, KEY, HOLD, E, EP, CE, WB, BAT)
 
 
 @njit(cache=True, _nrt=False)
 def fly_lanes(lo, L, x0, refs, dist, dt, n_steps, ctrl_every, record_every, out, stop, sens,
-              X, P, G, XT, K1, K2, K3, K4, C, REF, D, INTEG, INTEG_NEW, OMEGA, THR, REQ, ATT, SAT, ST,
+              X, P, G, XT, C, REF, D, INTEG, INTEG_NEW, OMEGA, THR, REQ, ATT, SAT, ST,
               alive, SP, SB, KEY, HOLD, E, EP, CE, WB, BAT):
     """The flight loop of a block (its work arrays allocated by fly_block)."""
     n_alive = L
@@ -459,7 +454,8 @@ def fly_lanes(lo, L, x0, refs, dist, dt, n_steps, ctrl_every, record_every, out,
                 break
         if step == n_steps:
             break
-        plant_step(X, XT, K1, K2, K3, K4, OMEGA, P, D, dt)
+        plant_step(X, XT, OMEGA, P, D, dt)
+        X, XT = XT, X  # the next state; the last one's array is the next step's work array
         if BATTERED:
             battery_advance(P, BAT, dt)
         project(X, P)

@@ -41,7 +41,6 @@ class OneVehicle:
         self.sat = np.zeros((4, 1), dtype=np.uint8)
         self.dist = np.zeros((ND, 1))
         self._xt = np.zeros((NX, 1))
-        self._k = [np.zeros((NX, 1)) for _ in range(4)]
 
     def control(self, ref: np.ndarray, dt_ctrl: float) -> None:
         """One controller update on the references ref (NR,) [controller period dt_ctrl s]."""
@@ -57,8 +56,8 @@ class OneVehicle:
 
     def plant_step(self, h: float) -> None:
         """One fixed step of the shape's integrator by h [s], then the projection."""
-        k1, k2, k3, k4 = self._k
-        self.kernel.plant_step(self.x, self._xt, k1, k2, k3, k4, self.omega, self.p, self.dist, float(h))
+        self.kernel.plant_step(self.x, self._xt, self.omega, self.p, self.dist, float(h))
+        self.x, self._xt = self._xt, self.x
         self.kernel.project(self.x, self.p)
 
     def derivative(self, x: np.ndarray) -> np.ndarray:
