@@ -39,8 +39,6 @@ def _loadavg() -> str:
 
 def part_costs(lanes: int, repeats: int) -> list[tuple[str, float, float]]:
     """(part, ns per lane per call, calls per vehicle-step) of the demo's block functions."""
-    from numba import njit
-
     from rotorlab.control import quadsim_pid
     from rotorlab.dynamics import actuation, body
     from rotorlab.dynamics.trig import sincos_array
@@ -69,7 +67,12 @@ def part_costs(lanes: int, repeats: int) -> list[tuple[str, float, float]]:
     ST = np.zeros(L, dtype=np.int64)
     body.to_canonical(X, C)
 
-    # arrays go in as arguments: globals of a compiled function would be read-only constants
+    # arrays go in as arguments: globals of a compiled function would be read-only constants.
+    # The timing loops are compiled as the kernel's own functions are (no aliasing, contraction,
+    # 512-bit vectors preferred: rotorlab.dynamics.jit), since the block functions are inlined
+    # into their callers and take the caller's settings there.
+    njit = _as_block_functions
+
     @njit
     def t_deriv(n, X, U, P, D, K):
         for _ in range(n):
@@ -78,10 +81,9 @@ def part_costs(lanes: int, repeats: int) -> list[tuple[str, float, float]]:
     plant_step = kernel_module("body", "quadsim-pid", "throttle", "rk4").plant_step
 
     @njit
-    def t_plant(n, X, XT, U, P, D):  # n steps, the state going back and forth between X and XT
-        for _ in range(n // 2):
+    def t_plant(n, X, XT, U, P, D):  # n steps from the same state (a flight would drift off)
+        for _ in range(n):
             plant_step(X, XT, U, P, D, 1e-3)
-            plant_step(XT, X, U, P, D, 1e-3)
 
     @njit
     def t_canon(n, X, C):
@@ -134,6 +136,14 @@ def part_costs(lanes: int, repeats: int) -> list[tuple[str, float, float]]:
         best = min(_timed(lambda fn=fn, fargs=fargs: fn(n, *fargs)) for _ in range(repeats))
         out.append((name, best / n / L * 1e9, per_step))
     return out
+
+
+def _as_block_functions(fn):
+    from numba import njit
+
+    from rotorlab.dynamics.jit import CONTRACT, NoAliasCompiler
+
+    return njit(error_model="numpy", fastmath=CONTRACT, pipeline_class=NoAliasCompiler)(fn)
 
 
 def _timed(fn) -> float:
