@@ -110,6 +110,11 @@ def project_lanes(X, P, quaternion, world_velocity):
             n = np.sqrt(X[S_ATT, j] ** 2 + X[S_ATT + 1, j] ** 2 + X[S_ATT + 2, j] ** 2 + X[S_ATT + 3, j] ** 2)
             for i in range(4):
                 X[S_ATT + i, j] /= n
+    below = 0
+    for j in range(X.shape[1]):  # a loop that vectorises: is any lane below its ground? (mostly none)
+        below += 1 if P[P_GROUND, j] > 0.0 and X[S_POS + 2, j] < 0.0 else 0
+    if below == 0:
+        return
     for j in range(X.shape[1]):
         if P[P_GROUND, j] > 0.0 and X[S_POS + 2, j] < 0.0:
             X[S_POS + 2, j] = 0.0
