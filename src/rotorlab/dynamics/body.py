@@ -7,8 +7,9 @@ States: x y z [m], phi theta psi [rad], u v w [m/s, body], p q r [rad/s, body], 
 
 from __future__ import annotations
 
-from ..layout import D_FORCE_B, D_FORCE_W, D_WIND_W, P_DRAG, P_G, P_INV_MASS, P_MASS, S_RATE, S_VEL
+from ..layout import S_RATE
 from .common import (
+    body_frame_translation,
     body_rate_dot,
     euler_kinematics,
     euler_trig,
@@ -27,34 +28,15 @@ def lane_derivative(s, u, P, d, j):
     """dX/dt (NX-tuple) of one lane: s its state (NX-tuple), u its rotor speed commands
     [rad/s] (4-tuple), P (NP, L) the parameters, d its disturbance (ND-tuple): force [N]
     (world, body), torque [N m] (body), wind [m/s] (world), rotor losses."""
-    vu, vv, vw = s[S_VEL], s[S_VEL + 1], s[S_VEL + 2]
     wx, wy, wz = s[S_RATE], s[S_RATE + 1], s[S_RATE + 2]
     sf, cf, st, ct, sp, cp = euler_trig(s)
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_entries(sf, cf, st, ct, sp, cp)
-    m = P[P_MASS, j]
-    inv_m = P[P_INV_MASS, j]
-    g = P[P_G, j]
+    R = rotation_entries(sf, cf, st, ct, sp, cp)
     U1, U2, U3, U4, obar = rotor_wrench(s, P, d, j)
-    # world velocity, world force (gravity, drag on the air-relative velocity, disturbance)
-    xd = r00 * vu + r01 * vv + r02 * vw
-    yd = r10 * vu + r11 * vv + r12 * vw
-    zd = r20 * vu + r21 * vv + r22 * vw
-    fwx = -P[P_DRAG, j] * (xd - d[D_WIND_W]) + d[D_FORCE_W]
-    fwy = -P[P_DRAG + 1, j] * (yd - d[D_WIND_W + 1]) + d[D_FORCE_W + 1]
-    fwz = -m * g - P[P_DRAG + 2, j] * (zd - d[D_WIND_W + 2]) + d[D_FORCE_W + 2]
-    # into body axes (R^T), plus thrust and body disturbance
-    fbx = r00 * fwx + r10 * fwy + r20 * fwz + d[D_FORCE_B]
-    fby = r01 * fwx + r11 * fwy + r21 * fwz + d[D_FORCE_B + 1]
-    fbz = r02 * fwx + r12 * fwy + r22 * fwz + d[D_FORCE_B + 2] + U1
+    x0, x1, x2, v0, v1, v2 = body_frame_translation(R, s, U1, P, d, j)
     a0, a1, a2, a3 = euler_kinematics(sf, cf, st, ct, wx, wy, wz)
     p0, p1, p2 = body_rate_dot(s, U2, U3, U4, obar, P, d, j)
     m0, m1, m2, m3 = motor_lag(s, u, P, j)
-    return (
-        xd, yd, zd, a0, a1, a2, a3,
-        fbx * inv_m - (wy * vw - wz * vv), fby * inv_m - (wz * vu - wx * vw),
-        fbz * inv_m - (wx * vv - wy * vu),
-        p0, p1, p2, m0, m1, m2, m3,
-    )  # fmt: skip
+    return x0, x1, x2, a0, a1, a2, a3, v0, v1, v2, p0, p1, p2, m0, m1, m2, m3
 
 
 @inline

@@ -21,19 +21,26 @@ from ..layout import (
     C_U,
     C_V,
     C_W,
+    D_FORCE_B,
+    D_FORCE_W,
     D_ROTOR_LOSS,
     D_TORQUE_B,
+    D_WIND_W,
     P_ARM,
     P_DRAG,
+    P_G,
+    P_INV_MASS,
     P_INV_TAU,
     P_J,
     P_JINV,
     P_JTP,
+    P_MASS,
     P_MIX,
     P_SPIN,
     S_ATT,
     S_RATE,
     S_ROTOR,
+    S_VEL,
 )
 from .trig import sincos
 
@@ -83,6 +90,34 @@ def quaternion_entries(q0, q1, q2, q3):
         1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y),
         2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x),
         2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y),
+    )  # fmt: skip
+
+
+@inline
+def body_frame_translation(R, s, U1, P, d, j):
+    """(x_dot, y_dot, z_dot, u_dot, v_dot, w_dot) of a lane with body-axis velocity, R its
+    rotation's nine entries (row by row): X_w_dot = R V_b and M (V_b_dot + omega_b x V_b) =
+    R^T (-M g e_z - diag(k1, k2, k3) (X_w_dot - wind_w) + F_w) + F_b + U1 e_z."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = R
+    vu, vv, vw = s[S_VEL], s[S_VEL + 1], s[S_VEL + 2]
+    wx, wy, wz = s[S_RATE], s[S_RATE + 1], s[S_RATE + 2]
+    m = P[P_MASS, j]
+    inv_m = P[P_INV_MASS, j]
+    # world velocity, world force (gravity, drag on the air-relative velocity, disturbance)
+    xd = r00 * vu + r01 * vv + r02 * vw
+    yd = r10 * vu + r11 * vv + r12 * vw
+    zd = r20 * vu + r21 * vv + r22 * vw
+    fwx = -P[P_DRAG, j] * (xd - d[D_WIND_W]) + d[D_FORCE_W]
+    fwy = -P[P_DRAG + 1, j] * (yd - d[D_WIND_W + 1]) + d[D_FORCE_W + 1]
+    fwz = -m * P[P_G, j] - P[P_DRAG + 2, j] * (zd - d[D_WIND_W + 2]) + d[D_FORCE_W + 2]
+    # into body axes (R^T), plus thrust and body disturbance
+    fbx = r00 * fwx + r10 * fwy + r20 * fwz + d[D_FORCE_B]
+    fby = r01 * fwx + r11 * fwy + r21 * fwz + d[D_FORCE_B + 1]
+    fbz = r02 * fwx + r12 * fwy + r22 * fwz + d[D_FORCE_B + 2] + U1
+    return (
+        xd, yd, zd,
+        fbx * inv_m - (wy * vw - wz * vv), fby * inv_m - (wz * vu - wx * vw),
+        fbz * inv_m - (wx * vv - wy * vu),
     )  # fmt: skip
 
 
