@@ -13,7 +13,7 @@ controller, instantaneous motors, drag and a wind.
 Speed is per CPU-second of this process as well as per wall second (the machine is
 shared; CPU time moves less with the load). The load average is printed with the table.
 
-Run: .venv/bin/python benchmarks/bench_costs.py [--n 2000] [--lanes 16] [--repeats 5]
+Run: .venv/bin/python benchmarks/bench_costs.py [--n 2000] [--lanes 32] [--repeats 5]
 """
 
 from __future__ import annotations
@@ -194,7 +194,7 @@ def variant_costs(n_vehicles: int, repeats: int) -> list[tuple[str, float, float
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=2000, help="vehicles of the whole-flight variants")
-    ap.add_argument("--lanes", type=int, default=16, help="block width of the part timings")
+    ap.add_argument("--lanes", type=int, default=32, help="block width of the part timings")
     ap.add_argument("--repeats", type=int, default=5)
     args = ap.parse_args()
     print(f"load average at start: {_loadavg()}; {os.cpu_count()} CPUs")

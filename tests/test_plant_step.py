@@ -97,6 +97,8 @@ def _rk4_by_hand(derivative, X, U, P, D, h):
         ("body", "speed-lag", 16, False, False),
         ("body", "speed-lag", 1, False, False),
         ("body", "speed-lag", 21, False, False),
+        ("body", "speed-lag", 32, False, False),
+        ("body", "speed-lag", 37, False, False),
         ("hybrid", "speed-lag", 16, False, False),
         ("simplified", "speed-lag", 5, False, False),
         ("hover-linear", "speed-lag", 16, False, False),

@@ -73,9 +73,13 @@ CONTACT = "off"
 BATTERY = "off"
 # --- end of shape ---
 
-#: vehicles per block: the SIMD lanes of one loop (4 doubles per AVX2 register, so 16 is
-#: four registers a value, and a block's arrays stay inside the L1 cache)
-LANES = 16
+#: vehicles per block: the lanes of one loop, run four (AVX2) or eight (AVX-512) doubles at a
+#: time. Each lane loop of a step costs its set-up once per block whatever the block's width,
+#: about 190 ns a step in all for a block of 16 on the development machine (AMD EPYC, AVX2);
+#: blocks of 32 halve that share (the hover-and-step batch on one thread, N = 1000: 120 ->
+#: 112 ns per vehicle-step, 64 lanes 110); a block's work arrays (3.7 KB a lane, most of it
+#: the parameter rows) stay well inside the L2 cache
+LANES = 32
 #: a flight looks at its stop flag every this many plant steps (a fraction of a millisecond)
 STOP_CHECK_STEPS = 256
 

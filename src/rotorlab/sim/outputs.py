@@ -8,6 +8,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..layout import NC, NI, NSENSORS, NX
+from .memory import carve
 
 
 class Outputs(NamedTuple):
@@ -95,34 +96,28 @@ def allocate_outputs(n: int, n_rows: int, n_steps: int, n_sensor_cols: int = 0, 
     the estimator's rows at the end, None: not kept). The rows come blank (NaN; saturation
     flags 0); ``blank=False`` leaves those of :data:`ROW_ARRAYS` unset, for a caller that
     blanks what the flight did not write afterwards (:func:`blank_unwritten`) instead of
-    writing every row twice."""
+    writing every row twice. The arrays of rows lie in one block of memory
+    (rotorlab.sim.memory.carve: huge pages where a flight's rows fill them)."""
     nb, nh, ne = sensor_state if sensor_state is not None else (0, 0, 0)
     m = n if sensor_state is not None else 0
-
-    def rows(k: int, dtype: type = float) -> np.ndarray:
-        if not blank:
-            return np.empty((n, n_rows, k), dtype=dtype)
-        if dtype is not float:
-            return np.zeros((n, n_rows, k), dtype=dtype)
-        return np.full((n, n_rows, k), np.nan)
-
+    widths = {"state": NC, "rotor": 4, "rotor_cmd": 4, "throttle": 4, "request": 4, "att_ref": 4,
+              "wrench": 4, "saturated": 4, "sensors": n_sensor_cols, "estimate": n_estimate_cols,
+              "battery": n_battery_cols}  # fmt: skip
+    rows = carve({name: ((n, n_rows, k), np.uint8 if name == "saturated" else float)
+                  for name, k in widths.items()})  # fmt: skip
+    for name, a in rows.items():
+        if blank or name not in ROW_ARRAYS:
+            a[...] = 0 if a.dtype == np.uint8 else np.nan
     return Outputs(
-        state=rows(NC),
-        rotor=rows(4),
-        rotor_cmd=rows(4),
-        throttle=rows(4),
-        request=rows(4),
-        att_ref=rows(4),
-        wrench=rows(4),
-        saturated=rows(4, np.uint8),
+        **{name: rows[name] for name in ROW_ARRAYS},
         status=np.zeros(n, dtype=np.int64),
         n_rec=np.zeros(n, dtype=np.int64),
         stop_step=np.full(n, n_steps, dtype=np.int64),
-        sensors=np.full((n, n_rows, n_sensor_cols), np.nan),
+        sensors=rows["sensors"],
         x_end=np.full((n, NX), np.nan),
         integ_end=np.full((n, NI), np.nan),
-        estimate=np.full((n, n_rows, n_estimate_cols), np.nan),
-        battery=np.full((n, n_rows, n_battery_cols), np.nan),
+        estimate=rows["estimate"],
+        battery=rows["battery"],
         sb_end=np.full((m, nb), np.nan),
         hold_end=np.full((m, nh), np.nan),
         e_end=np.full((m, ne), np.nan),

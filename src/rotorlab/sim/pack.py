@@ -44,6 +44,7 @@ from ..scenario.build import Scenario
 from ..scenario.estimator import estimate_columns
 from ..scenario.faults import rotor_losses
 from ..scenario.signals import sample_channel_rates, sample_channels
+from .memory import empty_large
 from .outputs import Outputs
 
 #: the result.csv column of each battery output (rotorlab.layout.BATTERY_OUTPUTS): state of charge,
@@ -81,7 +82,8 @@ def reference_channels(scenario: Scenario, t: np.ndarray) -> np.ndarray:
     feed-forward (world axes; zero unless a trajectory gives them), the channels' time
     derivatives (from the trajectory, or as the file gives them, or each command signal's
     own derivative)."""
-    refs = np.zeros((len(t), NR))
+    refs = empty_large((len(t), NR))
+    refs[...] = 0.0
     if scenario.trajectory is not None:
         traj = scenario.trajectory.sample(t)
         refs[:, R_X] = traj.pos_w[:, 0]
@@ -129,7 +131,8 @@ def prepare(scenario: Scenario) -> Prepared:
     refs = reference_channels(scenario, control_times(scenario))
     if scenario.dist_per_step:
         t_steps = np.arange(scenario.n_steps + 1) * scenario.dt_s
-        dist = np.zeros((len(t_steps), ND))
+        dist = empty_large((len(t_steps), ND))
+        dist[...] = 0.0
         dist[:, :D_WIND_W] = sample_channels(list(scenario.disturbance), t_steps)
         if scenario.wind is not None:
             dist[:, D_WIND_W : D_WIND_W + 3] = scenario.wind.sample(t_steps)

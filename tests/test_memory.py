@@ -1,0 +1,94 @@
+"""The kernel's fresh arrays (rotorlab.sim.memory): shapes, alignment, independence, and the
+outputs allocated from them."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from rotorlab.sim.memory import HUGE_PAGE_BYTES, carve, empty_large
+from rotorlab.sim.outputs import ROW_ARRAYS, allocate_outputs, blank_unwritten
+
+
+@pytest.mark.parametrize("shape", [(0,), (3, 5), (HUGE_PAGE_BYTES // 8 + 123,), (2, 300_001, 4)])
+@pytest.mark.parametrize("dtype", [np.float64, np.uint8, np.int64])
+def test_empty_large_is_a_plain_contiguous_writeable_array(shape, dtype):
+    a = empty_large(shape, dtype)
+    assert a.shape == shape and a.dtype == dtype
+    assert a.flags.c_contiguous and a.flags.writeable and a.flags.aligned
+    a[...] = 7
+    assert np.all(a == 7)
+    b = a.copy()  # copies, pickles and views behave as np.empty's would
+    assert np.array_equal(a, b)
+
+
+def test_a_large_array_starts_on_a_huge_page_where_the_system_has_them():
+    import mmap
+
+    a = empty_large((HUGE_PAGE_BYTES // 8 * 2,))
+    if not hasattr(mmap, "MADV_HUGEPAGE"):
+        pytest.skip("no madvise(MADV_HUGEPAGE) here: the array is plain np.empty")
+    assert a.ctypes.data % HUGE_PAGE_BYTES == 0
+
+
+def test_two_large_arrays_do_not_share_memory():
+    a = empty_large((HUGE_PAGE_BYTES // 4,))
+    b = empty_large((HUGE_PAGE_BYTES // 4,))
+    a[...] = 1.0
+    b[...] = 2.0
+    assert not np.shares_memory(a, b)
+    assert np.all(a == 1.0) and np.all(b == 2.0)
+
+
+shapes = st.lists(st.tuples(st.integers(0, 3), st.integers(0, 700), st.integers(0, 13)), min_size=1,
+                  max_size=8)
+dtypes = st.sampled_from([np.float64, np.uint8, np.int64])
+
+
+@settings(max_examples=60, deadline=None)
+@given(shapes=shapes, kinds=st.lists(dtypes, min_size=8, max_size=8), scale=st.sampled_from([1, 100]))
+def test_carved_arrays_are_disjoint_aligned_and_hold_what_is_written(shapes, kinds, scale):
+    spec = {f"a{i}": ((n, r * scale, k), kinds[i]) for i, (n, r, k) in enumerate(shapes)}
+    arrays = carve(spec)
+    assert list(arrays) == list(spec)
+    for name, (shape, dtype) in spec.items():
+        a = arrays[name]
+        assert a.shape == shape and a.dtype == dtype and a.flags.c_contiguous and a.flags.writeable
+        assert a.size == 0 or a.ctypes.data % 64 == 0
+    for (_, a), (_, b) in itertools.combinations(arrays.items(), 2):
+        assert not np.shares_memory(a, b)
+    for i, a in enumerate(arrays.values()):
+        a[...] = i + 1
+    for i, a in enumerate(arrays.values()):
+        assert np.all(a == i + 1)
+
+
+@pytest.mark.parametrize("n, n_rows", [(1, 10_001), (3, 7), (2, 0)])
+def test_outputs_come_blank_and_their_row_arrays_are_disjoint(n, n_rows):
+    out = allocate_outputs(n, n_rows, 100, n_sensor_cols=5, n_estimate_cols=3, n_battery_cols=2)
+    rows = {name: getattr(out, name) for name in (*ROW_ARRAYS, "sensors", "estimate", "battery")}
+    for name, a in rows.items():
+        assert a.shape[:2] == (n, n_rows)
+        if name == "saturated":
+            assert a.dtype == np.uint8 and not a.any()
+        else:
+            assert np.isnan(a).all()
+    for (_, a), (_, b) in itertools.combinations(rows.items(), 2):
+        assert not np.shares_memory(a, b)
+
+
+def test_unblanked_outputs_keep_their_optional_rows_blank_and_blank_what_a_flight_left():
+    out = allocate_outputs(2, 6, 5, n_sensor_cols=2, n_estimate_cols=1, blank=False)
+    assert np.isnan(out.sensors).all() and np.isnan(out.estimate).all()
+    for name in ROW_ARRAYS:
+        getattr(out, name)[...] = 1
+    out.n_rec[:] = (6, 2)  # the second vehicle stopped after two rows
+    blank_unwritten(out)
+    for name in ROW_ARRAYS:
+        a = getattr(out, name)
+        assert np.all(a[0] == 1) and np.all(a[1, :2] == 1)
+        assert (not a[1, 2:].any()) if a.dtype == np.uint8 else np.isnan(a[1, 2:]).all()
