@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .. import units
-from ..rotation import euler_rate_matrix, euler_to_rotation
+from ..rotation import euler_rotation_entries
 
 if TYPE_CHECKING:
     from ..scenario.build import Scenario
@@ -91,19 +91,22 @@ class Result:
 
     @property
     def velocity_w(self) -> np.ndarray:
-        """(R, 3) [m/s] in world axes."""
-        out = np.empty_like(self.velocity_b)
-        for k in range(len(self.t)):
-            out[k] = euler_to_rotation(*self.euler[k]) @ self.velocity_b[k]
-        return out
+        """(R, 3) [m/s] in world axes: R(phi, theta, psi) V_b, row by row."""
+        r = euler_rotation_entries(*self.euler.T)
+        v = self.velocity_b.T
+        return np.column_stack(
+            [r[3 * i] * v[0] + r[3 * i + 1] * v[1] + r[3 * i + 2] * v[2] for i in range(3)]
+        )
 
     @property
     def euler_rates(self) -> np.ndarray:
-        """(R, 3) phi_dot, theta_dot, psi_dot [rad/s]."""
-        out = np.empty_like(self.rates_b)
-        for k in range(len(self.t)):
-            out[k] = euler_rate_matrix(self.euler[k, 0], self.euler[k, 1]) @ self.rates_b[k]
-        return out
+        """(R, 3) phi_dot, theta_dot, psi_dot [rad/s]: T(phi, theta) omega_b, row by row
+        (lecture eq 7; rotorlab.rotation.euler_rate_matrix)."""
+        phi, theta = self.euler[:, 0], self.euler[:, 1]
+        cf, sf = np.cos(phi), np.sin(phi)
+        ct, tt = np.cos(theta), np.tan(theta)
+        p, q, r = self.rates_b.T
+        return np.column_stack([p + sf * tt * q + cf * tt * r, cf * q - sf * r, sf / ct * q + cf / ct * r])
 
     @property
     def rotor_rpm(self) -> np.ndarray:
