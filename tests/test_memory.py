@@ -92,3 +92,21 @@ def test_unblanked_outputs_keep_their_optional_rows_blank_and_blank_what_a_fligh
         a = getattr(out, name)
         assert np.all(a[0] == 1) and np.all(a[1, :2] == 1)
         assert (not a[1, 2:].any()) if a.dtype == np.uint8 else np.isnan(a[1, 2:]).all()
+
+
+def test_tracemalloc_counts_a_large_block_while_it_lives():
+    import gc
+    import tracemalloc
+
+    tracemalloc.start()
+    try:
+        before = tracemalloc.get_traced_memory()[0]
+        a = empty_large((3 * HUGE_PAGE_BYTES // 8,))
+        during = tracemalloc.get_traced_memory()[0]
+        del a
+        gc.collect()
+        after = tracemalloc.get_traced_memory()[0]
+    finally:
+        tracemalloc.stop()
+    assert during - before >= 3 * HUGE_PAGE_BYTES
+    assert after - before < HUGE_PAGE_BYTES

@@ -15,12 +15,19 @@ after the last whole stretch stays in small pages, so no memory is spent beyond 
 array's own. numpy itself advises huge pages for arrays of 4 MiB and more; this extends
 it to the sizes a single flight's outputs have. Where the system offers no huge pages
 (another OS, transparent huge pages off) the arrays are plain ``np.empty``.
+
+tracemalloc sees numpy's buffers (numpy registers them) but not a mapping of our own: while
+it is tracing (its module imported and started), each block is registered with it as numpy's
+would be, and unregistered when the block is freed, so that a memory measurement of a flight
+still counts its outputs.
 """
 
 from __future__ import annotations
 
 import math
 import mmap
+import sys
+import weakref
 
 import numpy as np
 
@@ -49,7 +56,25 @@ def empty_large(shape: tuple[int, ...], dtype: type | np.dtype = np.float64) -> 
         block.madvise(_ADVICE, start, nbytes // HUGE_PAGE_BYTES * HUGE_PAGE_BYTES)
     except OSError:
         pass  # a kernel without transparent huge pages: small pages, as np.empty would have
+    tracing = sys.modules.get("tracemalloc")
+    if tracing is not None and tracing.is_tracing():
+        _trace(block, raw.ctypes.data + start, nbytes)
     return raw[start : start + nbytes].view(dt).reshape(shape)
+
+
+#: the tracemalloc domain numpy registers its buffers under (NPY_TRACE_DOMAIN)
+NUMPY_TRACE_DOMAIN = 389047
+
+
+def _trace(block: mmap.mmap, address: int, nbytes: int) -> None:
+    """Register ``nbytes`` at ``address`` with tracemalloc until ``block`` is freed."""
+    import ctypes
+
+    api = ctypes.pythonapi
+    api.PyTraceMalloc_Track.argtypes = (ctypes.c_uint, ctypes.c_size_t, ctypes.c_size_t)
+    api.PyTraceMalloc_Untrack.argtypes = (ctypes.c_uint, ctypes.c_size_t)
+    if api.PyTraceMalloc_Track(NUMPY_TRACE_DOMAIN, address, nbytes) == 0:
+        weakref.finalize(block, api.PyTraceMalloc_Untrack, NUMPY_TRACE_DOMAIN, address)
 
 
 def carve(block_shapes: dict[str, tuple[tuple[int, ...], type | np.dtype]]) -> dict[str, np.ndarray]:
