@@ -280,3 +280,20 @@ def test_saturation_reaches_the_result():
     assert r.saturation_time_s == pytest.approx(0.5, abs=0.011)
     # the thrust in flight is bounded by 4 C_T Omega_max^2, well below the request
     assert r.wrench[:, 0].max() <= 4 * v.max_thrust_per_rotor_n * (1 + 1e-12)
+
+
+def test_a_vehicles_mixers_are_read_only_and_follow_a_replaced_vehicle():
+    import dataclasses
+
+    from rotorlab.vehicle.mixer import throttle_mixer
+
+    v = load_vehicle("quadsim-plus")
+    for A in (v.mixer, v.mixer_inverse, v.throttle_mixer):
+        with pytest.raises(ValueError):
+            A[0, 0] = 1.0
+    w = dataclasses.replace(v, thrust_coeff=2.0 * v.thrust_coeff)
+    expect = allocation_matrix(w.rotor_positions_b, w.rotor_spin, w.thrust_coeff, w.torque_coeff)
+    np.testing.assert_array_equal(w.mixer, expect)
+    np.testing.assert_array_equal(w.mixer_inverse, inverse_allocation(expect))
+    np.testing.assert_array_equal(w.throttle_mixer, throttle_mixer(expect))
+    np.testing.assert_array_equal(w.mixer[0], 2.0 * v.mixer[0])

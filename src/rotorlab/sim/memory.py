@@ -62,6 +62,17 @@ def empty_large(shape: tuple[int, ...], dtype: type | np.dtype = np.float64) -> 
     return raw[start : start + nbytes].view(dt).reshape(shape)
 
 
+def zeros_large(shape: tuple[int, ...], dtype: type | np.dtype = np.float64) -> np.ndarray:
+    """A zero-filled array as :func:`empty_large` gives (below a huge page: ``np.zeros``, whose
+    fresh pages the system hands over already zero)."""
+    dt = np.dtype(dtype)
+    if math.prod(shape) * dt.itemsize < HUGE_PAGE_BYTES:
+        return np.zeros(shape, dtype=dt)
+    a = empty_large(shape, dt)
+    a[...] = 0
+    return a
+
+
 #: the tracemalloc domain numpy registers its buffers under (NPY_TRACE_DOMAIN)
 NUMPY_TRACE_DOMAIN = 389047
 

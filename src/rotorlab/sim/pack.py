@@ -44,7 +44,7 @@ from ..scenario.build import Scenario
 from ..scenario.estimator import estimate_columns
 from ..scenario.faults import rotor_losses
 from ..scenario.signals import sample_channel_rates, sample_channels
-from .memory import empty_large
+from .memory import zeros_large
 from .outputs import Outputs
 
 #: the result.csv column of each battery output (rotorlab.layout.BATTERY_OUTPUTS): state of charge,
@@ -82,8 +82,7 @@ def reference_channels(scenario: Scenario, t: np.ndarray) -> np.ndarray:
     feed-forward (world axes; zero unless a trajectory gives them), the channels' time
     derivatives (from the trajectory, or as the file gives them, or each command signal's
     own derivative)."""
-    refs = empty_large((len(t), NR))
-    refs[...] = 0.0
+    refs = zeros_large((len(t), NR))
     if scenario.trajectory is not None:
         traj = scenario.trajectory.sample(t)
         refs[:, R_X] = traj.pos_w[:, 0]
@@ -131,8 +130,7 @@ def prepare(scenario: Scenario) -> Prepared:
     refs = reference_channels(scenario, control_times(scenario))
     if scenario.dist_per_step:
         t_steps = np.arange(scenario.n_steps + 1) * scenario.dt_s
-        dist = empty_large((len(t_steps), ND))
-        dist[...] = 0.0
+        dist = zeros_large((len(t_steps), ND))
         dist[:, :D_WIND_W] = sample_channels(list(scenario.disturbance), t_steps)
         if scenario.wind is not None:
             dist[:, D_WIND_W : D_WIND_W + 3] = scenario.wind.sample(t_steps)
@@ -174,7 +172,9 @@ def result_from_outputs(scenario: Scenario, out: Outputs, i: int, refs: np.ndarr
     if refs is None:
         refs = reference_channels(scenario, k * scenario.control_period_s)
     else:
-        refs = refs[:, : len(names)][k]  # the command channels only (a gather of the rows)
+        every, rest = divmod(scenario.record_every, scenario.ctrl_every)
+        rows = refs[::every][:n] if rest == 0 else refs[k]  # a row on each update, or a gather
+        refs = np.array(rows[:, : len(names)], order="F")  # the command channels, each contiguous
     # a batch of one hands over its arrays; rows of a larger batch are copied out so
     # that a Result never keeps the whole batch alive
     own = out.state.shape[0] > 1

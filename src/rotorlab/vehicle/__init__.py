@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -150,22 +151,24 @@ class Vehicle:
         """Mean horizontal distance of the rotors from the centre of mass [m]."""
         return float(np.mean(np.hypot(self.rotor_positions_b[:, 0], self.rotor_positions_b[:, 1])))
 
-    @property
+    # the three mixers are computed once per vehicle (read-only; a frozen vehicle's fields
+    # never change, and dataclasses.replace makes a new vehicle with its own)
+    @cached_property
     def mixer(self) -> np.ndarray:
-        """Allocation matrix A (4, 4): [Omega_i^2] to [U1 N, U2..U4 N m]."""
-        return allocation_matrix(
-            self.rotor_positions_b, self.rotor_spin, self.thrust_coeff, self.torque_coeff
+        """Allocation matrix A (4, 4), read-only: [Omega_i^2] to [U1 N, U2..U4 N m]."""
+        return readonly_array(
+            allocation_matrix(self.rotor_positions_b, self.rotor_spin, self.thrust_coeff, self.torque_coeff)
         )
 
-    @property
+    @cached_property
     def mixer_inverse(self) -> np.ndarray:
-        """A^-1 (4, 4)."""
-        return inverse_allocation(self.mixer)
+        """A^-1 (4, 4), read-only."""
+        return readonly_array(inverse_allocation(self.mixer))
 
-    @property
+    @cached_property
     def throttle_mixer(self) -> np.ndarray:
-        """The % throttle mixer (4, 4): [mc_i] = M [Z, phi, theta, psi]."""
-        return throttle_mixer(self.mixer)
+        """The % throttle mixer (4, 4), read-only: [mc_i] = M [Z, phi, theta, psi]."""
+        return readonly_array(throttle_mixer(self.mixer))
 
     @property
     def weight_n(self) -> float:
