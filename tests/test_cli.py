@@ -231,17 +231,33 @@ def _check_plots(ex: dict, out: Path) -> None:
         assert data[:8] == PNG_SIGNATURE and len(data) > 5000, png
 
 
+def _plot_kind(name: str) -> tuple:
+    """What decides which figures a flight gets: controller, model, battery, sensors, estimator."""
+    ex = _example(name)
+    ctype = ex.get("controller", {}).get("type", "none")
+    return ctype, ex.get("model", "body"), bool(ex.get("battery", False)), "sensors" in ex, "estimator" in ex
+
+
+#: the first example of each kind of figures is run with its plots (about 1.3 s of matplotlib
+#: each), the others with --no-plots (and must then write no figure)
+PLOTTED = {next(n for n in EXAMPLE_NAMES if _plot_kind(n) == kind) for kind in map(_plot_kind, EXAMPLE_NAMES)}
+
+
 @pytest.mark.parametrize("name", EXAMPLE_NAMES)
 def test_example(name: str, tmp_path: Path) -> None:
     """`rotorlab run EXAMPLE`: the summary, both CSV files (first row: the initial
-    condition) and the plots, from one run of this test's own."""
+    condition) and, for one example of each kind, the plots, from one run of this test's own."""
     out = tmp_path / name
-    res = _run_example(name, out)
+    plots = name in PLOTTED
+    res = _run_example(name, out) if plots else _run_example(name, out, "--no-plots")
     ex = _example(name)
     _check_summary(name, ex, res.stdout, out)
     _check_result_csv(ex, out)
     _check_result16_csv(ex, out)
-    _check_plots(ex, out)
+    if plots:
+        _check_plots(ex, out)
+    else:
+        assert not list(out.glob("*.png"))
 
 
 def _expected_initial(ex: dict) -> tuple[dict[str, float], np.ndarray]:
