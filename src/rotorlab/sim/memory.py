@@ -3,7 +3,7 @@
 The first write to each 4 KiB page of a freshly allocated array is a page fault: the
 kernel stops the program, finds and zeroes a page and maps it. A flight's outputs and
 references are written once, right after they are allocated, so a single vehicle's
-10 s flight recorded at 1 kHz (about 3 MiB of outputs and 1.5 MiB of references) took
+10 s flight recorded at 1 kHz (about 3 MiB of outputs and 1.1 MiB of references) took
 some 700 faults per ``simulate()`` call, about 1.3 ms of its 8 ms on the development
 machine (a virtual machine, where a fault costs about 2 us).
 
