@@ -22,7 +22,7 @@ def test_empty_large_is_a_plain_contiguous_writeable_array(shape, dtype):
     assert a.flags.c_contiguous and a.flags.writeable and a.flags.aligned
     a[...] = 7
     assert np.all(a == 7)
-    b = a.copy()  # copies, pickles and views behave as np.empty's would
+    b = a.copy()
     assert np.array_equal(a, b)
 
 

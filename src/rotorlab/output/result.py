@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .. import units
-from ..rotation import euler_rotation_entries
+from ..rotation import euler_rate_matrix, euler_rotation_entries
 
 if TYPE_CHECKING:
     from ..scenario.build import Scenario
@@ -102,11 +102,8 @@ class Result:
     def euler_rates(self) -> np.ndarray:
         """(R, 3) phi_dot, theta_dot, psi_dot [rad/s]: T(phi, theta) omega_b, row by row
         (lecture eq 7; rotorlab.rotation.euler_rate_matrix)."""
-        phi, theta = self.euler[:, 0], self.euler[:, 1]
-        cf, sf = np.cos(phi), np.sin(phi)
-        ct, tt = np.cos(theta), np.tan(theta)
-        p, q, r = self.rates_b.T
-        return np.column_stack([p + sf * tt * q + cf * tt * r, cf * q - sf * r, sf / ct * q + cf / ct * r])
+        T = euler_rate_matrix(self.euler[:, 0], self.euler[:, 1])  # (3, 3, R): one matrix per row
+        return np.einsum("ijr,rj->ri", T, self.rates_b)
 
     @property
     def rotor_rpm(self) -> np.ndarray:
