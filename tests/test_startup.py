@@ -122,3 +122,31 @@ def test_numba_cache_folder_is_set_when_numba_loads(tmp_path: Path, before: str)
     )
     loaded_after("import os, sys\n" + code, env=env)
     assert os.path.isdir(tmp_path / "rotorlab")
+
+
+@pytest.mark.parametrize("before", ["", "import numba"])
+def test_loading_a_kernel_does_not_import_scipy_linalg(before: str) -> None:
+    """numba's BLAS check runs on scipy.linalg.cython_blas alone: a cached function loads
+    without the package scipy.linalg, numba still knows it has a BLAS, and a later import of
+    the module (scipy's, or numba compiling np.dot) gets the package and the same module."""
+    code = (
+        f"{before}\n"
+        "import sys\n"
+        "import numpy as np\n"
+        "import rotorlab\n"
+        "from rotorlab.dynamics.trig import sincos_array\n"
+        "s, c = np.empty(2), np.empty(2)\n"
+        "sincos_array(np.array([0.0, 1.0]), s, c)\n"
+        "assert abs(s[1] - np.sin(1.0)) < 1e-15\n"
+        "import numba.np.arraymath\n"
+        "assert numba.np.arraymath._HAVE_BLAS\n"
+        "assert 'scipy.linalg' not in sys.modules, 'scipy.linalg imported'\n"
+        "assert 'scipy.linalg.cython_blas' not in sys.modules\n"
+        "import numba\n"
+        "dot = numba.njit(lambda a, b: np.dot(a, b))\n"
+        "assert np.array_equal(dot(np.eye(3), np.arange(9.0).reshape(3, 3)), np.arange(9.0).reshape(3, 3))\n"
+        "import scipy.linalg.cython_blas\n"
+        "assert scipy.linalg.cython_blas is sys.modules['scipy.linalg.cython_blas']\n"
+        "assert np.allclose(scipy.linalg.solve(2 * np.eye(2), np.ones(2)), 0.5)\n"
+    )
+    loaded_after(code)
