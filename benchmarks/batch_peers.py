@@ -1,7 +1,9 @@
-"""The peer simulators of benchmarks/bench_batch.py: RotorPy (loop and batched) and crazyflow.
+"""The peer simulators of benchmarks/bench_batch.py: RotorPy (loop and batched), crazyflow,
+and a plain hand-written numba loop of the same flight (benchmarks/plain_numba.py).
 
-Neither takes rotorlab's controller, so each flies the hover-and-step references through
-its own attitude loop and motor model with a PD altitude loop written here.
+Neither RotorPy nor crazyflow takes rotorlab's controller, so each flies the hover-and-step
+references through its own attitude loop and motor model with a PD altitude loop written
+here; the plain numba loop flies rotorlab's own flight.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ from batch_common import (
     Flight,
     Simulator,
 )
+from plain_numba import plain_numba_simulator
 
 # ----------------------------------------------------------------- peers
 
@@ -268,6 +271,7 @@ def crazyflow_simulator(n_steps: int) -> Simulator:
 
 
 PEER_BUILDERS = {
+    "plain-numba": (("numba",), plain_numba_simulator),
     "rotorpy": (("rotorpy",), rotorpy_simulator),
     "rotorpy-batched": (("rotorpy", "torch", "torchdiffeq", "roma"), rotorpy_batched_simulator),
     "crazyflow": (("crazyflow", "jax"), crazyflow_simulator),

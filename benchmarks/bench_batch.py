@@ -20,6 +20,11 @@ Speed: vehicle-steps/s = N * steps / the best timed call (wall clock), and per C
 of the process (all threads; 'CPU/wall' is how many cores the call kept busy), so that runs
 on a loaded machine can still be compared; the header and the end print the load average.
 
+The yardstick, always run unless ``--peers`` leaves it out: ``plain-numba``, a plain
+hand-written numba loop of the same flight (benchmarks/plain_numba.py: prange over the
+vehicles, RK4, np.sin/np.cos, the PID written out), checked against rotorlab's final state
+before it is timed.
+
 Peers, where importable (``pip install -e '.[bench]'``): RotorPy (its ``Multirotor`` in a
 Python loop, and, where torch, torchdiffeq and roma are installed (``rotorpy[batched]``),
 its ``BatchedMultirotor``) and crazyflow. Neither takes rotorlab's controller, so each
@@ -29,7 +34,7 @@ one call would take longer than ``--peer-max-s``: RotorPy's loop by extrapolatin
 last rate (its cost is linear in N), the batched peers by timing a short probe at that N.
 
 Run: .venv/bin/python benchmarks/bench_batch.py [--max-n 100000] [--duration 1]
-[--repeats 3] [--threads 0] [--peers auto|none|rotorpy,rotorpy-batched,crazyflow]
+[--repeats 3] [--threads 0] [--peers auto|none|plain-numba,rotorpy,rotorpy-batched,crazyflow]
 """
 
 from __future__ import annotations
@@ -186,7 +191,12 @@ def main(argv: list[str] | None = None) -> None:
         f"load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} at start; python "
         f"{platform.python_version()}, numpy {np.__version__}, numba {numba.__version__}"
     )
-    versions = {"rotorpy": "rotorpy", "rotorpy-batched": "torch", "crazyflow": "crazyflow"}
+    versions = {
+        "plain-numba": "numba",
+        "rotorpy": "rotorpy",
+        "rotorpy-batched": "torch",
+        "crazyflow": "crazyflow",
+    }
     if len(sims) > 1:
         print("peers: " + ", ".join(f"{s.name} ({versions[s.name]} {_version(versions[s.name])})"
                                     for s in sims[1:]))  # fmt: skip
@@ -199,6 +209,8 @@ def main(argv: list[str] | None = None) -> None:
         if args.threads:
             torch.set_num_threads(args.threads)
         threads.append(f"torch (rotorpy-batched) {torch.get_num_threads()}")
+    if any(sim.name == "plain-numba" for sim in sims):
+        threads.append(f"numba prange (plain-numba) {numba.get_num_threads()}")
     if any(sim.name == "crazyflow" for sim in sims):
         threads.append("JAX/XLA (crazyflow) its own default")
     print("threads: " + ", ".join(threads) + ("" if args.threads else " (library defaults)"))
