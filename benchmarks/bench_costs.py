@@ -65,6 +65,7 @@ def part_costs(lanes: int, repeats: int) -> list[tuple[str, float, float]]:
     REQ, ATT, THR = np.zeros((4, L)), np.zeros((4, L)), np.zeros((4, L))
     SAT = np.zeros((4, L), dtype=np.uint8)
     ST = np.zeros(L, dtype=np.int64)
+    WIDE = np.zeros(L, dtype=np.int64)
     body.to_canonical(X, C)
 
     # arrays go in as arguments: globals of a compiled function would be read-only constants.
@@ -81,9 +82,9 @@ def part_costs(lanes: int, repeats: int) -> list[tuple[str, float, float]]:
     plant_step = kernel_module("body", "quadsim-pid", "throttle", "rk4").plant_step
 
     @njit
-    def t_plant(n, X, XT, U, P, D):  # n steps from the same state (a flight would drift off)
+    def t_plant(n, X, XT, U, P, D, WIDE):  # n steps from the same state (a flight would drift off)
         for _ in range(n):
-            plant_step(X, XT, U, P, D, 1e-3)
+            plant_step(X, XT, U, P, D, 1e-3, WIDE)
 
     @njit
     def t_canon(n, X, C):
@@ -120,7 +121,7 @@ def part_costs(lanes: int, repeats: int) -> list[tuple[str, float, float]]:
     angles = np.linspace(-1.0, 1.0, L)
     s_out, c_out = np.empty(L), np.empty(L)
     parts = [
-        ("plant step: RK4, its 4 derivatives in one lane loop", t_plant, (X, XT, U, P, D), 1.0),
+        ("plant step: RK4, its 4 derivatives in one lane loop", t_plant, (X, XT, U, P, D, WIDE), 1.0),
         ("one derivative alone (rigid body, motor lag, drag, gyro, dist.)", t_deriv, (X, U, P, D, K), 4.0),
         ("canonical state for the controller", t_canon, (X, C), 1.0),
         ("Quad-Sim PID at 1 kHz (4 loops + % mixer)", t_pid, (C, REF, G, I1, I2, P, REQ, ATT), 1.0),

@@ -12,6 +12,7 @@ import pytest
 
 from rotorlab import layout
 from rotorlab.dynamics import lane
+from rotorlab.dynamics.trig import SMALL_ANGLE_RAD
 from rotorlab.layout import NC, ND, NX, S_ATT, S_POS, S_RATE, S_ROTOR, S_VEL
 from rotorlab.scenario.build import parse_scenario
 from rotorlab.sim.codegen import kernel_module
@@ -113,7 +114,7 @@ def test_plant_step_is_the_textbook_rk4_of_the_shape_derivative(model, motor, L,
     k = kernel_module(*shape)
     h = 2e-3
     XN = np.zeros_like(X)
-    k.plant_step(X, XN, U, P, D, h)
+    k.plant_step(X, XN, U, P, D, h, np.zeros(L, dtype=np.int64))
     expected = _rk4_by_hand(k.derivative, X, U, P, D, h)
     if contact:  # the floor pushes: the contact wrench is in the step
         free = kernel_module(*_block(model, motor, L)[0])  # the same shape without the floor
@@ -127,11 +128,37 @@ def test_plant_step_is_the_textbook_rk4_of_the_shape_derivative(model, motor, L,
     assert np.abs(XN - X).max() > 1e-4  # it moved
 
 
+@pytest.mark.parametrize("model", ["body", "hybrid", "simplified"])
+def test_a_lane_with_a_stage_past_the_small_angle_limit_is_stepped_directly(model):
+    """The fused step takes its stages' trigonometry by angle addition, which holds for
+    increments up to SMALL_ANGLE_RAD; a lane turning faster (500 rad/s for 4 ms: 2 rad at
+    the last stage) is stepped again with sincos at every stage and is the textbook RK4 all
+    the same, and every other lane is what it is in a block without that lane."""
+    shape, X, U, P, D = _block(model, "speed-lag", 16)
+    k = kernel_module(*shape)
+    h = 4e-3
+    calm, wide = np.zeros_like(X), np.zeros_like(X)
+    flags = np.zeros(16, dtype=np.int64)
+    k.plant_step(X, calm, U, P, D, h, flags)
+    assert not flags.any()
+    X[S_RATE, 5] = 500.0
+    assert h * 500.0 > SMALL_ANGLE_RAD
+    k.plant_step(X, wide, U, P, D, h, flags)
+    assert np.flatnonzero(flags).tolist() == [5]
+    others = np.arange(16) != 5
+    assert np.array_equal(wide[:, others], calm[:, others])
+    direct = np.zeros_like(X)
+    k.plant_step_direct(X, direct, U, P, D, h, np.ones(16, dtype=np.int64))
+    assert np.array_equal(wide[:, 5], direct[:, 5])
+    expected = _rk4_by_hand(k.derivative, X, U, P, D, h)
+    np.testing.assert_allclose(wide, expected, rtol=1e-13, atol=1e-13 * np.abs(X).max())
+
+
 def test_plant_step_euler_is_x_plus_h_f():
     shape, X, U, P, D = _block("body", "speed-lag", 16)
     k = kernel_module(shape[0], shape[1], shape[2], "euler", *shape[4:])
     XN = np.zeros_like(X)
-    k.plant_step(X, XN, U, P, D, 1e-3)
+    k.plant_step(X, XN, U, P, D, 1e-3, np.zeros(16, dtype=np.int64))
     F = np.empty_like(X)
     k.derivative(X, U, P, D, F)
     np.testing.assert_allclose(XN, X + 1e-3 * F, rtol=1e-15, atol=1e-15 * np.abs(X).max())

@@ -6,7 +6,16 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from rotorlab.dynamics.trig import MAX_ACCURATE_RAD, asin_array, atan2_array, sincos, sincos_array
+from rotorlab.dynamics.trig import (
+    MAX_ACCURATE_RAD,
+    SMALL_ANGLE_RAD,
+    asin_array,
+    atan2_array,
+    rotate_trig_array,
+    sincos,
+    sincos_array,
+    sincos_small_array,
+)
 
 
 def test_within_one_rounding_of_the_c_library():
@@ -81,3 +90,30 @@ def test_atan2_is_the_angle_of_the_point(y, x):
     atan2_array(np.array([y]), np.array([x]), out)
     ref = np.arctan2(y, x)
     assert abs(out[0] - ref) <= 2.0 * np.spacing(abs(ref)) or out[0] == ref
+
+
+def test_small_angles_without_reduction_within_one_rounding():
+    """sincos_small on 1e6 angles over [-pi/4, pi/4]: sin d within 1 ulp of the C library's,
+    cos d - 1 within 3 ulp of -2 sin(d / 2)^2 (which has no cancellation)."""
+    d = np.random.default_rng(4).uniform(-SMALL_ANGLE_RAD, SMALL_ANGLE_RAD, 1_000_000)
+    s, cm1 = np.empty_like(d), np.empty_like(d)
+    sincos_small_array(d, s, cm1)
+    assert np.max(np.abs(s - np.sin(d)) / np.spacing(np.abs(np.sin(d)))) <= 1.0
+    reference = -2.0 * np.sin(0.5 * d) ** 2
+    assert np.max(np.abs(cm1 - reference) / np.spacing(np.abs(reference))) <= 3.0
+
+
+def test_angle_addition_within_a_rounding_or_two_of_the_exact_sum():
+    """rotate_trig(sin a, cos a, d) against sin and cos of a + d taken exactly (the rounded
+    sum and its rounding error e, sin(s + e) = sin s + e cos s to far below a rounding), for
+    a up to 1e4 rad and every increment up to SMALL_ANGLE_RAD: within 4e-16."""
+    rng = np.random.default_rng(5)
+    d = rng.uniform(-SMALL_ANGLE_RAD, SMALL_ANGLE_RAD, 1_000_000)
+    for scale in (1.0, 4.0, 1e4):
+        a = rng.uniform(-scale, scale, d.size)
+        s, c = np.empty_like(a), np.empty_like(a)
+        rotate_trig_array(np.sin(a), np.cos(a), d, s, c)
+        total = a + d
+        e = (a - total) + d
+        assert np.max(np.abs(s - (np.sin(total) + e * np.cos(total)))) <= 4e-16
+        assert np.max(np.abs(c - (np.cos(total) - e * np.sin(total)))) <= 4e-16

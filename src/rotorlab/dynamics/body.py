@@ -22,14 +22,18 @@ from .coordinates import canonical_lanes, canonical_of, project_lanes, status_la
 from .jit import block_jit
 from .lane import dist_of, put_state, speeds_of, state_of
 
+#: whether the lane derivative reads the trigonometry of Euler angles (lane_derivative_trig's t)
+EULER_TRIG = True
+
 
 @inline
-def lane_derivative(s, u, P, d, j):
-    """dX/dt (NX-tuple) of one lane: s its state (NX-tuple), u its rotor speed commands
+def lane_derivative_trig(s, t, u, P, d, j):
+    """dX/dt (NX-tuple) of one lane, t the trigonometry of its Euler angles
+    (rotorlab.dynamics.common.euler_trig): s its state (NX-tuple), u its rotor speed commands
     [rad/s] (4-tuple), P (NP, L) the parameters, d its disturbance (ND-tuple): force [N]
     (world, body), torque [N m] (body), wind [m/s] (world), rotor losses."""
     wx, wy, wz = s[S_RATE], s[S_RATE + 1], s[S_RATE + 2]
-    sf, cf, st, ct, sp, cp = euler_trig(s)
+    sf, cf, st, ct, sp, cp = t
     R = rotation_entries(sf, cf, st, ct, sp, cp)
     U1, U2, U3, U4, obar = rotor_wrench(s, P, d, j)
     x0, x1, x2, v0, v1, v2 = body_frame_translation(R, s, U1, P, d, j)
@@ -37,6 +41,13 @@ def lane_derivative(s, u, P, d, j):
     p0, p1, p2 = body_rate_dot(s, U2, U3, U4, obar, P, d, j)
     m0, m1, m2, m3 = motor_lag(s, u, P, j)
     return x0, x1, x2, a0, a1, a2, a3, v0, v1, v2, p0, p1, p2, m0, m1, m2, m3
+
+
+@inline
+def lane_derivative(s, u, P, d, j):
+    """dX/dt (NX-tuple) of one lane (arguments as rotorlab.dynamics.body.lane_derivative_trig,
+    without t)."""
+    return lane_derivative_trig(s, euler_trig(s), u, P, d, j)
 
 
 @inline

@@ -42,7 +42,7 @@ from ..layout import (
     S_ROTOR,
     S_VEL,
 )
-from .trig import sincos
+from .trig import rotate_trig, sincos
 
 inline = njit(cache=True, inline="always")
 
@@ -69,6 +69,21 @@ def euler_trig(s):
     st, ct = sincos(s[S_ATT + 1])
     sp, cp = sincos(s[S_ATT + 2])
     return sf, cf, st, ct, sp, cp
+
+
+@inline
+def stage_trig(t, k, a):
+    """The Euler angles' trigonometry (as :func:`euler_trig`) of an RK4 stage s + a k, from t,
+    that of s, by angle addition (rotorlab.dynamics.trig.rotate_trig), and the largest of the
+    three angle increments |a k[S_ATT + i]| [rad]: the addition holds to a rounding or two
+    while that is at most rotorlab.dynamics.trig.SMALL_ANGLE_RAD."""
+    d0 = a * k[S_ATT]
+    d1 = a * k[S_ATT + 1]
+    d2 = a * k[S_ATT + 2]
+    sf, cf = rotate_trig(t[0], t[1], d0)
+    st, ct = rotate_trig(t[2], t[3], d1)
+    sp, cp = rotate_trig(t[4], t[5], d2)
+    return (sf, cf, st, ct, sp, cp), max(abs(d0), max(abs(d1), abs(d2)))
 
 
 @inline

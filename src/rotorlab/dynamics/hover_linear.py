@@ -15,6 +15,9 @@ from .jit import block_jit
 from .lane import dist_of, put_state, speeds_of, state_of
 from .simplified import euler_rates_and_motors
 
+#: whether the lane derivative reads the trigonometry of Euler angles (lane_derivative_trig's t)
+EULER_TRIG = False
+
 
 @inline
 def lane_derivative(s, u, P, d, j):
@@ -31,6 +34,13 @@ def lane_derivative(s, u, P, d, j):
     v2 = -g + (U1 + dgz + d[D_FORCE_W + 2] + d[D_FORCE_B + 2]) * inv_m
     a0, a1, a2, a3, e0, e1, e2, m0, m1, m2, m3 = euler_rates_and_motors(s, u, U2, U3, U4, P, d, j)
     return xd, yd, zd, a0, a1, a2, a3, v0, v1, v2, e0, e1, e2, m0, m1, m2, m3
+
+
+@inline
+def lane_derivative_trig(s, t, u, P, d, j):
+    """:func:`lane_derivative`; this model reads no Euler angles, and t (rotorlab.dynamics.body.
+    lane_derivative_trig) is not used."""
+    return lane_derivative(s, u, P, d, j)
 
 
 @inline

@@ -116,10 +116,11 @@ def lane_step(fn):
     return njit(cache=True, error_model="numpy", _nrt=False, fastmath=CONTRACT, forceinline=True)(fn)
 
 
-def block_jit(fn=None, *, allocates: bool = False):
+def block_jit(fn=None, *, allocates: bool = False, inline: bool = True):
     """Compile a block function (cached on disk, vectorisable lane loop, no aliasing,
-    contraction, no reference counting unless it ``allocates``); ``@block_jit`` or
-    ``@block_jit(allocates=True)``.
+    contraction, no reference counting unless it ``allocates``); ``@block_jit``,
+    ``@block_jit(allocates=True)`` or, for a rarely taken path that should stay a call of
+    its own, ``@block_jit(inline=False)``.
 
     A block function that does not allocate is also inlined by LLVM into its callers
     (``forceinline``; LLVM keeps its arguments' ``noalias`` as alias scopes, so its loop still
@@ -130,6 +131,6 @@ def block_jit(fn=None, *, allocates: bool = False):
 
     def compile_(f):
         return njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler, _nrt=allocates,
-                    fastmath=CONTRACT, forceinline=not allocates)(f)  # fmt: skip
+                    fastmath=CONTRACT, forceinline=inline and not allocates)(f)  # fmt: skip
 
     return compile_ if fn is None else compile_(fn)

@@ -12,6 +12,9 @@ from .coordinates import canonical_lanes, canonical_of, project_lanes, status_la
 from .jit import block_jit
 from .lane import dist_of, put_state, speeds_of, state_of
 
+#: whether the lane derivative reads the trigonometry of Euler angles (lane_derivative_trig's t)
+EULER_TRIG = False
+
 
 @inline
 def lane_derivative(s, u, P, d, j):
@@ -29,6 +32,13 @@ def lane_derivative(s, u, P, d, j):
         0.5 * (q0 * wy + q3 * wx - q1 * wz), 0.5 * (q0 * wz + q1 * wy - q2 * wx),
         v0, v1, v2, p0, p1, p2, m0, m1, m2, m3,
     )  # fmt: skip
+
+
+@inline
+def lane_derivative_trig(s, t, u, P, d, j):
+    """:func:`lane_derivative`; this model reads no Euler angles, and t (rotorlab.dynamics.body.
+    lane_derivative_trig) is not used."""
+    return lane_derivative(s, u, P, d, j)
 
 
 @inline

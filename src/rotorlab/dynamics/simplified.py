@@ -14,6 +14,9 @@ from .hybrid import translation_world
 from .jit import block_jit
 from .lane import dist_of, put_state, speeds_of, state_of
 
+#: whether the lane derivative reads the trigonometry of Euler angles (lane_derivative_trig's t)
+EULER_TRIG = True
+
 
 @inline
 def euler_acceleration(s, U2, U3, U4, P, d, j):
@@ -38,14 +41,22 @@ def euler_rates_and_motors(s, u, U2, U3, U4, P, d, j):
 
 
 @inline
-def lane_derivative(s, u, P, d, j):
-    """dX/dt (NX-tuple) of one lane (arguments as rotorlab.dynamics.body.lane_derivative)."""
-    sf, cf, st, ct, sp, cp = euler_trig(s)
+def lane_derivative_trig(s, t, u, P, d, j):
+    """dX/dt (NX-tuple) of one lane, t the trigonometry of its Euler angles
+    (rotorlab.dynamics.common.euler_trig; arguments as rotorlab.dynamics.body.lane_derivative_trig)."""
+    sf, cf, st, ct, sp, cp = t
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_entries(sf, cf, st, ct, sp, cp)
     U1, U2, U3, U4, _ = rotor_wrench(s, P, d, j)
     x0, x1, x2, v0, v1, v2 = translation_world(s, r00, r01, r02, r10, r11, r12, r20, r21, r22, U1, P, d, j)
     a0, a1, a2, a3, e0, e1, e2, m0, m1, m2, m3 = euler_rates_and_motors(s, u, U2, U3, U4, P, d, j)
     return x0, x1, x2, a0, a1, a2, a3, v0, v1, v2, e0, e1, e2, m0, m1, m2, m3
+
+
+@inline
+def lane_derivative(s, u, P, d, j):
+    """dX/dt (NX-tuple) of one lane (arguments as rotorlab.dynamics.body.lane_derivative_trig,
+    without t)."""
+    return lane_derivative_trig(s, euler_trig(s), u, P, d, j)
 
 
 @inline

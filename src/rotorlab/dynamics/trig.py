@@ -12,6 +12,12 @@ error grows with |x| as the reduction loses bits (2.1e-15 at 1.6e6 rad; tests/te
 Complex arguments (complex-step differentiation) use np.sin and np.cos, chosen when the
 function is compiled.
 
+:func:`rotate_trig` turns the sine and cosine of an angle into those of the angle plus a
+small increment (at most pi/4) by angle addition, with the kernel polynomials alone
+(:func:`sincos_small`): about half the work of :func:`sincos`, and a shorter chain of
+dependent operations. The fused RK4 step (rotorlab.sim.kernel_template) takes its stages'
+trigonometry so from the step's start.
+
 :func:`atan2` (and :func:`asin` through it) reduces to atan(t), t = min(|x|, |y|) / max(|x|,
 |y|) in [0, 1], and t above 0.66 once more to (t - 1) / (t + 1) plus pi/4; atan is then
 Cephes' rational minimax approximation (S. L. Moshier, Cephes Math Library, atan.c), and
@@ -70,6 +76,32 @@ def _sincos_overload(x):
     return None
 
 
+#: |angle| [rad] up to which :func:`sincos_small` needs no reduction (fdlibm's kernel interval)
+SMALL_ANGLE_RAD = 0.7853981633974483
+
+
+@njit(cache=True, inline="always")
+def sincos_small(d):
+    """(sin d, cos d - 1) of a small angle, |d| <= SMALL_ANGLE_RAD [rad]: fdlibm's kernel
+    polynomials of :func:`sincos` without the reduction and the quadrant (plain arithmetic:
+    complex arguments too). cos d - 1 is returned as it is computed, without the rounding
+    of adding 1 (:func:`rotate_trig` adds it last)."""
+    z = d * d
+    s = d + d * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))))
+    cm1 = -0.5 * z + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))))
+    return s, cm1
+
+
+@njit(cache=True, inline="always")
+def rotate_trig(s, c, d):
+    """(sin(a + d), cos(a + d)) from s = sin a, c = cos a and a small angle d (|d| <=
+    SMALL_ANGLE_RAD) [rad], by angle addition: sin a + (sin a (cos d - 1) + cos a sin d) and
+    cos a + (cos a (cos d - 1) - sin a sin d), the small corrections added last. Within a
+    rounding or two of sin and cos of the rounded sum a + d (tests/test_trig.py)."""
+    sd, cm1 = sincos_small(d)
+    return s + (s * cm1 + c * sd), c + (c * cm1 - s * sd)
+
+
 @njit(cache=True)
 def sincos_array(x: np.ndarray, s_out: np.ndarray, c_out: np.ndarray) -> None:
     """sin and cos of every element of x (1-D) into s_out, c_out (for tests and timing)."""
@@ -77,6 +109,20 @@ def sincos_array(x: np.ndarray, s_out: np.ndarray, c_out: np.ndarray) -> None:
         s, c = sincos(x[i])
         s_out[i] = s
         c_out[i] = c
+
+
+@njit(cache=True)
+def rotate_trig_array(s, c, d, s_out, c_out):
+    """:func:`rotate_trig` of every element of s, c, d (1-D) into s_out, c_out (for tests)."""
+    for i in range(d.shape[0]):
+        s_out[i], c_out[i] = rotate_trig(s[i], c[i], d[i])
+
+
+@njit(cache=True)
+def sincos_small_array(d, s_out, cm1_out):
+    """:func:`sincos_small` of every element of d (1-D) into s_out, cm1_out (for tests)."""
+    for i in range(d.shape[0]):
+        s_out[i], cm1_out[i] = sincos_small(d[i])
 
 
 # Cephes atan.c: atan(x) = x + x z P(z) / Q(z), z = x^2, |x| <= 0.66

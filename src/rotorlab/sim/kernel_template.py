@@ -33,9 +33,11 @@ import numpy as np
 from numba import njit
 
 from rotorlab.dynamics import actuation as _actuation
+from rotorlab.dynamics.common import euler_trig, inline, stage_trig
 from rotorlab.dynamics.jit import block_jit, lane_step
 from rotorlab.dynamics.lane import add_body_wrench, axpy, dist_of, put_state, rk4_sum, speeds_of, state_of
 from rotorlab.dynamics.rotor_aero import ground_gain
+from rotorlab.dynamics.trig import SMALL_ANGLE_RAD
 from rotorlab.layout import (
     BS_STATUS,
     D_ROTOR_LOSS,
@@ -118,17 +120,30 @@ battery_start, battery_solve, battery_advance = _battery.start, _battery.solve, 
 battery_reset, record_battery = _battery.reset_lane, _battery.record
 NB_B = _battery.NB
 
-lane_model = _model.lane_derivative
+lane_model = _model.lane_derivative_trig
 lane_canonical = _model.lane_canonical
 motor_view, motor_rows = _motor.lane_view, _motor.lane_rows
+#: the model reads the trigonometry of its Euler angles (the fused RK4 step takes its stages'
+#: by angle addition from the step's start); a model that does not gets zeros it never reads
+EULER_TRIG = _model.EULER_TRIG
+
+if EULER_TRIG:
+    lane_trig = euler_trig
+else:
+
+    @inline
+    def lane_trig(s):
+        """Nothing to compute: this model reads no Euler angles."""
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
 
 
 @lane_step
-def lane_rates(s, u, P, d, j):
-    """dX/dt (NX-tuple) of one lane (rotorlab.dynamics.lane: s its state, u its rotor speed
-    commands, d its disturbance): the model sees the motor states as rotor speeds, and the
-    motor writes its own rows."""
-    return motor_rows(s, u, P, j, lane_model(motor_view(s, P, j), u, P, d, j))
+def lane_rates(s, t, u, P, d, j):
+    """dX/dt (NX-tuple) of one lane (rotorlab.dynamics.lane: s its state, t the trigonometry of
+    its Euler angles (rotorlab.dynamics.common.euler_trig), u its rotor speed commands, d its
+    disturbance): the model sees the motor states as rotor speeds, and the motor writes its
+    own rows."""
+    return motor_rows(s, u, P, j, lane_model(motor_view(s, P, j), t, u, P, d, j))
 
 
 if AERODYNAMIC:
@@ -137,14 +152,14 @@ if AERODYNAMIC:
     _without_aero = lane_rates
 
     @lane_step
-    def lane_rates(s, u, P, d, j):
+    def lane_rates(s, t, u, P, d, j):
         """dX/dt of a lane with the rotor aerodynamics and ground effect: their body force and
         torque, from the canonical state and the rotor speeds, added to the disturbance
         columns the model reads (rotorlab.dynamics.rotor_aero)."""
         v = motor_view(s, P, j)
         w = (v[S_ROTOR], v[S_ROTOR + 1], v[S_ROTOR + 2], v[S_ROTOR + 3])
         fx, fy, fz, mx, my, mz = _aero_wrench(lane_canonical(s), w, P, d, j)
-        return _without_aero(s, u, P, add_body_wrench(d, fx, fy, fz, mx, my, mz), j)
+        return _without_aero(s, t, u, P, add_body_wrench(d, fx, fy, fz, mx, my, mz), j)
 
 
 #: the ground contact model (rotorlab.dynamics.ground_contact) in this shape
@@ -161,12 +176,12 @@ if CONTACT_ON:
     _free_rates = lane_rates
 
     @lane_step
-    def lane_rates(s, u, P, d, j):
+    def lane_rates(s, t, u, P, d, j):
         """dX/dt of a lane on the compliant floor: the contact points' body force and torque,
         from the canonical state, added to the disturbance columns the rest of the derivative
         reads (rotorlab.dynamics.ground_contact)."""
         fx, fy, fz, mx, my, mz = _contact_wrench(lane_canonical(s), P, j)
-        return _free_rates(s, u, P, add_body_wrench(d, fx, fy, fz, mx, my, mz), j)
+        return _free_rates(s, t, u, P, add_body_wrench(d, fx, fy, fz, mx, my, mz), j)
 
 
 @block_jit
@@ -174,28 +189,78 @@ def derivative(X, U, P, D, OUT):
     """dX/dt (NX, L) of a block of this shape into OUT: X (NX, L) states, U (4, L) rotor speed
     commands [rad/s], P (NP, L) parameters, D (ND, L) disturbances."""
     for j in range(X.shape[1]):
-        put_state(OUT, j, lane_rates(state_of(X, j), speeds_of(U, j), P, dist_of(D, j), j))
+        s = state_of(X, j)
+        put_state(OUT, j, lane_rates(s, lane_trig(s), speeds_of(U, j), P, dist_of(D, j), j))
+
+
+@block_jit(inline=False)
+def plant_step_direct(X, XN, OMEGA, P, D, h, WIDE):
+    """The RK4 step of :func:`plant_step` for the lanes j with WIDE[j] != 0 (the others are
+    left as they are), the trigonometry of every stage computed from its own angles
+    (rotorlab.dynamics.trig.sincos): the step of a lane one of whose RK4 stages turns an
+    Euler angle by more than SMALL_ANGLE_RAD (a rate of 1571 rad/s at 1 ms). Not inlined: it
+    is the rare case."""
+    for j in range(X.shape[1]):
+        if WIDE[j] == 0:
+            continue
+        s = state_of(X, j)
+        u = speeds_of(OMEGA, j)
+        d = dist_of(D, j)
+        k1 = lane_rates(s, lane_trig(s), u, P, d, j)
+        s2 = axpy(s, k1, h * 0.5)
+        k2 = lane_rates(s2, lane_trig(s2), u, P, d, j)
+        s3 = axpy(s, k2, h * 0.5)
+        k3 = lane_rates(s3, lane_trig(s3), u, P, d, j)
+        s4 = axpy(s, k3, h * 1.0)
+        k4 = lane_rates(s4, lane_trig(s4), u, P, d, j)
+        put_state(XN, j, rk4_sum(s, k1, k2, k3, k4, h))
 
 
 @block_jit
-def plant_step(X, XN, OMEGA, P, D, h):
+def plant_step(X, XN, OMEGA, P, D, h, WIDE):
     """XN (NX, L) = the block X (NX, L) one step of h [s] on, by the shape's integrator (RK4
     or explicit Euler), the rotor speed commands OMEGA (4, L) and disturbances D (ND, L)
     held. Each lane is loaded once and its stages stay in registers: the four derivatives
     of RK4 are one lane loop, summed in the textbook tableau's order (x + (h a) k for a
-    stage, x + h (k1 / 6 + k2 / 3 + k3 / 3 + k4 / 6) for the step)."""
+    stage, x + h (k1 / 6 + k2 / 3 + k3 / 3 + k4 / 6) for the step).
+
+    A model with Euler angles gets the stages' trigonometry by angle addition from the
+    step's start (rotorlab.dynamics.common.stage_trig: sin(a + d) from sin a, cos a and the
+    stage's increment d = h a_i k); a lane with an increment above SMALL_ANGLE_RAD is marked
+    in WIDE (L,) int64, a work array, and stepped again by :func:`plant_step_direct`. Each
+    lane's step depends on that lane alone, so a batch flies as its vehicles one by one."""
+    n_wide = 0
     for j in range(X.shape[1]):
         s = state_of(X, j)
         u = speeds_of(OMEGA, j)
         d = dist_of(D, j)
-        k1 = lane_rates(s, u, P, d, j)
+        t = lane_trig(s)
+        k1 = lane_rates(s, t, u, P, d, j)
         if RK4:
-            k2 = lane_rates(axpy(s, k1, h * 0.5), u, P, d, j)
-            k3 = lane_rates(axpy(s, k2, h * 0.5), u, P, d, j)
-            k4 = lane_rates(axpy(s, k3, h * 1.0), u, P, d, j)
+            if EULER_TRIG:
+                t2, w2 = stage_trig(t, k1, h * 0.5)
+            else:
+                t2, w2 = t, 0.0
+            k2 = lane_rates(axpy(s, k1, h * 0.5), t2, u, P, d, j)
+            if EULER_TRIG:
+                t3, w3 = stage_trig(t, k2, h * 0.5)
+            else:
+                t3, w3 = t, 0.0
+            k3 = lane_rates(axpy(s, k2, h * 0.5), t3, u, P, d, j)
+            if EULER_TRIG:
+                t4, w4 = stage_trig(t, k3, h * 1.0)
+            else:
+                t4, w4 = t, 0.0
+            k4 = lane_rates(axpy(s, k3, h * 1.0), t4, u, P, d, j)
             put_state(XN, j, rk4_sum(s, k1, k2, k3, k4, h))
+            if EULER_TRIG:
+                wide = 1 if max(w2, max(w3, w4)) > SMALL_ANGLE_RAD else 0
+                WIDE[j] = wide
+                n_wide += wide
         else:
             put_state(XN, j, axpy(s, k1, h))
+    if RK4 and EULER_TRIG and n_wide > 0:
+        plant_step_direct(X, XN, OMEGA, P, D, h, WIDE)
 
 
 @njit(cache=True, _nrt=False, inline="always")
@@ -299,7 +364,8 @@ def keep_end(out, lo, L, X, INTEG, SB, HOLD, E):
 def block_arrays(L):
     """The work arrays of a block of L lanes (uninitialised; fly_block sets what it reads):
     state, parameters, gains, the next state, canonical state, references, disturbance,
-    controller state, commands, flags, the sensors', the estimator's and the battery's rows. A batch
+    controller state, commands, flags, the sensors', the estimator's and the battery's rows, the
+    plant step's flags (its ``WIDE``). A batch
     allocates them once and reuses them block after block (a flight of a few steps, an
     environment step, would otherwise spend its time allocating)."""
     return (
@@ -310,6 +376,7 @@ def block_arrays(L):
         np.empty(L, dtype=np.bool_), np.empty((NSP_S, L)), np.empty((NB_S, L)),
         np.empty((NK_S, L), dtype=np.uint64), np.empty((NH_S, L)), np.empty((NE_E, L)), np.empty((NEP_E, L)),
         np.empty((NC if ESTIMATED else 0, L)), np.empty((4 if BATTERED else 0, L)), np.empty((NB_B, L)),
+        np.zeros(L, dtype=np.int64),
     )  # fmt: skip
 
 
@@ -322,7 +389,7 @@ def fly_block(b, x0, integ0, params, gains, refs, dist, dt, n_steps, ctrl_every,
     lo = b * LANES
     L = min(LANES, N - lo)
     (X, P, G, XT, C, REF, D, INTEG, INTEG_NEW, OMEGA, THR, REQ, ATT, SAT, ST, alive, SP, SB,
-     KEY, HOLD, E, EP, CE, WB, BAT) = work  # fmt: skip
+     KEY, HOLD, E, EP, CE, WB, BAT, WIDE) = work  # fmt: skip
     for j in range(L):
         i = lo + j
         for n in range(NX):
@@ -368,13 +435,13 @@ def fly_block(b, x0, integ0, params, gains, refs, dist, dt, n_steps, ctrl_every,
                 E[n, j] = sens.e0[lo + j, n]
     fly_lanes(lo, L, x0, refs, dist, dt, n_steps, ctrl_every, record_every, out, stop, sens,
               X, P, G, XT, C, REF, D, INTEG, INTEG_NEW, OMEGA, THR, REQ, ATT, SAT, ST,
-              alive, SP, SB, KEY, HOLD, E, EP, CE, WB, BAT)
+              alive, SP, SB, KEY, HOLD, E, EP, CE, WB, BAT, WIDE)
 
 
 @njit(cache=True, _nrt=False)
 def fly_lanes(lo, L, x0, refs, dist, dt, n_steps, ctrl_every, record_every, out, stop, sens,
               X, P, G, XT, C, REF, D, INTEG, INTEG_NEW, OMEGA, THR, REQ, ATT, SAT, ST,
-              alive, SP, SB, KEY, HOLD, E, EP, CE, WB, BAT):
+              alive, SP, SB, KEY, HOLD, E, EP, CE, WB, BAT, WIDE):
     """The flight loop of a block (its work arrays allocated by fly_block)."""
     n_alive = L
     fed = False  # whether a lane flies on its estimate (else the estimator only watches)
@@ -458,7 +525,7 @@ def fly_lanes(lo, L, x0, refs, dist, dt, n_steps, ctrl_every, record_every, out,
                 break
         if step == n_steps:
             break
-        plant_step(X, XT, OMEGA, P, D, dt)
+        plant_step(X, XT, OMEGA, P, D, dt, WIDE)
         X, XT = XT, X  # the next state; the last one's array is the next step's work array
         if BATTERED:
             battery_advance(P, BAT, dt)

@@ -41,6 +41,7 @@ class OneVehicle:
         self.sat = np.zeros((4, 1), dtype=np.uint8)
         self.dist = np.zeros((ND, 1))
         self._xt = np.zeros((NX, 1))
+        self._wide = np.zeros(1, dtype=np.int64)
 
     def control(self, ref: np.ndarray, dt_ctrl: float) -> None:
         """One controller update on the references ref (NR,) [controller period dt_ctrl s]."""
@@ -56,7 +57,7 @@ class OneVehicle:
 
     def plant_step(self, h: float) -> None:
         """One fixed step of the shape's integrator by h [s], then the projection."""
-        self.kernel.plant_step(self.x, self._xt, self.omega, self.p, self.dist, float(h))
+        self.kernel.plant_step(self.x, self._xt, self.omega, self.p, self.dist, float(h), self._wide)
         self.x, self._xt = self._xt, self.x
         self.kernel.project(self.x, self.p)
 
