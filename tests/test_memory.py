@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rotorlab.sim.memory import HUGE_PAGE_BYTES, carve, empty_large
+from rotorlab.sim.memory import HUGE_PAGE_BYTES, MIN_HUGE_BYTES, carve, empty_large, zeros_large
 from rotorlab.sim.outputs import ROW_ARRAYS, allocate_outputs, blank_unwritten
 
 
@@ -26,13 +26,28 @@ def test_empty_large_is_a_plain_contiguous_writeable_array(shape, dtype):
     assert np.array_equal(a, b)
 
 
-def test_a_large_array_starts_on_a_huge_page_where_the_system_has_them():
+@pytest.mark.parametrize("nbytes", [MIN_HUGE_BYTES, HUGE_PAGE_BYTES + 8, 2 * HUGE_PAGE_BYTES])
+def test_a_large_array_starts_on_a_huge_page_where_the_system_has_them(nbytes):
     import mmap
 
-    a = empty_large((HUGE_PAGE_BYTES // 8 * 2,))
+    a = empty_large((nbytes // 8,))
     if not hasattr(mmap, "MADV_HUGEPAGE"):
         pytest.skip("no madvise(MADV_HUGEPAGE) here: the array is plain np.empty")
     assert a.ctypes.data % HUGE_PAGE_BYTES == 0
+    a[...] = 3.0  # the last huge page, partly used, is the array's to write
+    assert a[-1] == 3.0
+
+
+@pytest.mark.parametrize("shape", [(3, 5), (MIN_HUGE_BYTES // 8 - 1,), (MIN_HUGE_BYTES // 8,), (10_001, 14)])
+def test_zeros_large_is_all_zero_every_time(shape):
+    """Fresh mappings are zero without being written; one array written and freed leaves the
+    next one zero all the same."""
+    for _ in range(3):
+        a = zeros_large(shape)
+        assert a.shape == shape and a.dtype == np.float64 and a.flags.c_contiguous and a.flags.writeable
+        assert not a.any()
+        a[...] = 5.0
+        del a
 
 
 def test_two_large_arrays_do_not_share_memory():

@@ -43,7 +43,7 @@ from ..params import vehicle_params
 from ..scenario.build import Scenario
 from ..scenario.estimator import estimate_columns
 from ..scenario.faults import rotor_losses
-from ..scenario.signals import sample_channel_rates, sample_channels
+from ..scenario.signals import sample_channels
 from .memory import zeros_large
 from .outputs import Outputs
 
@@ -95,12 +95,18 @@ def reference_channels(scenario: Scenario, t: np.ndarray) -> np.ndarray:
         refs[:, R_RATE + 1] = traj.vel_w[:, 1]
         refs[:, R_RATE + 2] = traj.yaw_rate
         refs[:, R_RATE + 3] = traj.vel_w[:, 2]
-    else:
-        refs[:, :4] = sample_channels(list(scenario.commands), t)
-        refs[:, R_RATE : R_RATE + 4] = sample_channel_rates(list(scenario.commands), t)
-        for k, rate in enumerate(scenario.command_rates):
+    else:  # each column written once, straight into the (fresh, zero) array
+        for k, (signal, rate) in enumerate(zip(scenario.commands, scenario.command_rates, strict=True)):
+            if signal is not None:
+                refs[:, k] = signal.sample(t)
             if rate is not None:
-                refs[:, R_RATE + k] = rate.sample(t)
+                derivative = rate.sample(t)
+            elif signal is not None:
+                derivative = signal.rate(t)
+            else:
+                continue
+            if derivative.any():
+                refs[:, R_RATE + k] = derivative
     return refs
 
 
