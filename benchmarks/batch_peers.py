@@ -24,7 +24,6 @@ from batch_common import (
     Flight,
     Simulator,
 )
-from plain_numba import plain_numba_simulator
 
 # ----------------------------------------------------------------- peers
 
@@ -268,6 +267,14 @@ def crazyflow_simulator(n_steps: int) -> Simulator:
         f"RK4 at 1 kHz, whole flight in one jitted scan, JAX on CPU, {x64}"
     )
     return Simulator("crazyflow", what, build)
+
+
+def plain_numba_simulator(n_steps: int) -> Simulator:
+    """benchmarks/plain_numba.py's loop; imported here, not at the top, because importing numba
+    imports scipy, and crazyflow must be imported before scipy is."""
+    from plain_numba import plain_numba_simulator as build
+
+    return build(n_steps)
 
 
 PEER_BUILDERS = {

@@ -5,7 +5,8 @@ Parts: each compiled block function of the flight (the demo shape's plant step f
 kernel module, rotorlab.dynamics, rotorlab.control) called in a compiled loop on a block of
 ``--lanes`` identical vehicles, in ns per vehicle (lane) per call, then per vehicle-step.
 Inside the plant step, for reference: one derivative as a block function of its own (the
-step inlines four), and the vectorised sincos per angle (twelve a step).
+step inlines four), the vectorised sincos per angle (three a step: the first stage) and the
+angle addition that gives the other three stages theirs (nine a step).
 Variants: the whole kernel (rotorlab.sim.simulate.run_prepared, N vehicles) with one thing
 changed: the Euler integrator, the PID at 100 Hz, recording every step or every 1000, no
 controller, instantaneous motors, drag and a wind.
@@ -41,7 +42,7 @@ def part_costs(lanes: int, repeats: int) -> list[tuple[str, float, float]]:
     """(part, ns per lane per call, calls per vehicle-step) of the demo's block functions."""
     from rotorlab.control import quadsim_pid
     from rotorlab.dynamics import actuation, body
-    from rotorlab.dynamics.trig import sincos_array
+    from rotorlab.dynamics.trig import rotate_trig_array, sincos_array
     from rotorlab.layout import NC, ND, NR, NX, S_ATT
     from rotorlab.scenario.build import parse_scenario
     from rotorlab.sim import steps
@@ -118,8 +119,14 @@ def part_costs(lanes: int, repeats: int) -> list[tuple[str, float, float]]:
         for _ in range(n):
             sincos_array(angles, s_out, c_out)
 
+    @njit
+    def t_rotate(n, s_in, c_in, steps_in, s_out, c_out):
+        for _ in range(n):
+            rotate_trig_array(s_in, c_in, steps_in, s_out, c_out)
+
     angles = np.linspace(-1.0, 1.0, L)
     s_out, c_out = np.empty(L), np.empty(L)
+    s_in, c_in, increments = np.sin(angles), np.cos(angles), np.linspace(-1e-3, 1e-3, L)
     parts = [
         ("plant step: RK4, its 4 derivatives in one lane loop", t_plant, (X, XT, U, P, D, WIDE), 1.0),
         ("one derivative alone (rigid body, motor lag, drag, gyro, dist.)", t_deriv, (X, U, P, D, K), 4.0),
@@ -128,7 +135,10 @@ def part_costs(lanes: int, repeats: int) -> list[tuple[str, float, float]]:
         ("throttle -> rotor speed chain", t_throttle, (REQ, P, U, THR, SAT), 1.0),
         ("projection (quaternion norm, ground)", t_project, (X, P), 1.0),
         ("state check (finite, Euler singularity)", t_status, (X, ST), 1.0),
-        ("trig: one sincos (12 per step inside the derivatives)", t_sincos, (angles, s_out, c_out), 12.0),
+        ("trig: one sincos (3 per step: the plant step's first stage)", t_sincos,
+         (angles, s_out, c_out), 3.0),
+        ("trig: one angle addition (9 per step: the other stages)", t_rotate,
+         (s_in, c_in, increments, s_out, c_out), 9.0),
     ]
     out = []
     n = max(1000, 400_000 // L)

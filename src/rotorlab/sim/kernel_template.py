@@ -75,6 +75,9 @@ CONTACT = "off"
 BATTERY = "off"
 # --- end of shape ---
 
+#: an NX-tuple of zeros (the start of a sum of stages)
+ZERO_STATE = (0.0,) * NX
+
 #: vehicles per block: the lanes of one loop, run four (AVX2) or eight (AVX-512) doubles at a
 #: time. Each lane loop of a step costs its set-up once per block whatever the block's width,
 #: about 190 ns a step in all for a block of 16 on the development machine (AMD EPYC, AVX2);
@@ -198,22 +201,23 @@ def plant_step_direct(X, XN, OMEGA, P, D, h, WIDE):
     """The RK4 step of :func:`plant_step` for the lanes j with WIDE[j] != 0 (the others are
     left as they are), the trigonometry of every stage computed from its own angles
     (rotorlab.dynamics.trig.sincos): the step of a lane one of whose RK4 stages turns an
-    Euler angle by more than SMALL_ANGLE_RAD (a rate of 1571 rad/s at 1 ms). Not inlined: it
-    is the rare case."""
+    Euler angle by more than SMALL_ANGLE_RAD (a rate of 1571 rad/s at 1 ms). It is the rare
+    case: not inlined, and its stages a loop, one derivative in its code instead of four (a
+    fresh cache compiled the demo's kernel in 23.8 s so, 28.2 s with the stages written out).
+    The weighted sum accumulates in the tableau's order, as rk4_sum adds it."""
     for j in range(X.shape[1]):
         if WIDE[j] == 0:
             continue
         s = state_of(X, j)
         u = speeds_of(OMEGA, j)
         d = dist_of(D, j)
-        k1 = lane_rates(s, lane_trig(s), u, P, d, j)
-        s2 = axpy(s, k1, h * 0.5)
-        k2 = lane_rates(s2, lane_trig(s2), u, P, d, j)
-        s3 = axpy(s, k2, h * 0.5)
-        k3 = lane_rates(s3, lane_trig(s3), u, P, d, j)
-        s4 = axpy(s, k3, h * 1.0)
-        k4 = lane_rates(s4, lane_trig(s4), u, P, d, j)
-        put_state(XN, j, rk4_sum(s, k1, k2, k3, k4, h))
+        k = lane_rates(s, lane_trig(s), u, P, d, j)
+        acc = axpy(ZERO_STATE, k, 1.0 / 6.0)
+        for stage in range(1, 4):
+            x = axpy(s, k, h * (0.5 if stage < 3 else 1.0))
+            k = lane_rates(x, lane_trig(x), u, P, d, j)
+            acc = axpy(acc, k, 1.0 / 3.0 if stage < 3 else 1.0 / 6.0)
+        put_state(XN, j, axpy(s, acc, h))
 
 
 @block_jit
