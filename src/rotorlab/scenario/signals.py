@@ -403,30 +403,36 @@ def as_signal(value: Signal | float | int) -> Signal:
     return parse_signal(value)
 
 
-def sample_channels(signals: Sequence[Signal | None], t_s: np.ndarray) -> np.ndarray:
+def sample_channels(signals: Sequence[Signal | None], t_s: np.ndarray,
+                    out: np.ndarray | None = None) -> np.ndarray:  # fmt: skip
     """Sample one signal per channel on a time grid.
 
     Args:
         signals: one signal per channel, ``None`` meaning zero on that channel.
         t_s: time grid in s, shape ``(n_steps,)``.
+        out: where to write, ``(n_steps, len(signals))`` and zero already (a view of a larger
+            array, say); a fresh zero array when ``None``.
 
     Returns:
-        float64 array of shape ``(n_steps, len(signals))``; column ``j`` is channel ``j``.
+        float64 array of shape ``(n_steps, len(signals))`` (``out`` if given); column ``j``
+        is channel ``j``.
     """
-    t = _as_time_array(t_s).reshape(-1)
-    out = np.zeros((t.shape[0], len(signals)), dtype=np.float64)
-    for j, sig in enumerate(signals):
-        if sig is not None:
-            out[:, j] = sig.sample(t)
-    return out
+    return _fill_channels(signals, t_s, out, rates=False)
 
 
-def sample_channel_rates(signals: Sequence[Signal | None], t_s: np.ndarray) -> np.ndarray:
+def sample_channel_rates(signals: Sequence[Signal | None], t_s: np.ndarray,
+                         out: np.ndarray | None = None) -> np.ndarray:  # fmt: skip
     """The time derivative of one signal per channel on a time grid (as
     :func:`sample_channels`; :meth:`rate` of each signal, zero for ``None``)."""
+    return _fill_channels(signals, t_s, out, rates=True)
+
+
+def _fill_channels(signals: Sequence[Signal | None], t_s: np.ndarray, out: np.ndarray | None,
+                   rates: bool) -> np.ndarray:  # fmt: skip
     t = _as_time_array(t_s).reshape(-1)
-    out = np.zeros((t.shape[0], len(signals)), dtype=np.float64)
+    if out is None:
+        out = np.zeros((t.shape[0], len(signals)), dtype=np.float64)
     for j, sig in enumerate(signals):
         if sig is not None:
-            out[:, j] = sig.rate(t)
+            out[:, j] = sig.rate(t) if rates else sig.sample(t)
     return out

@@ -131,13 +131,18 @@ motor_view, motor_rows = _motor.lane_view, _motor.lane_rows
 EULER_TRIG = _model.EULER_TRIG
 
 if EULER_TRIG:
-    lane_trig = euler_trig
+    lane_trig, lane_stage_trig = euler_trig, stage_trig
 else:
 
     @inline
     def lane_trig(s):
         """Nothing to compute: this model reads no Euler angles."""
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+
+    @inline
+    def lane_stage_trig(t, k, a):
+        """Nothing to compute for a stage either, and no increment to check."""
+        return t, 0.0
 
 
 @lane_step
@@ -241,20 +246,11 @@ def plant_step(X, XN, OMEGA, P, D, h, WIDE):
         t = lane_trig(s)
         k1 = lane_rates(s, t, u, P, d, j)
         if RK4:
-            if EULER_TRIG:
-                t2, w2 = stage_trig(t, k1, h * 0.5)
-            else:
-                t2, w2 = t, 0.0
+            t2, w2 = lane_stage_trig(t, k1, h * 0.5)
             k2 = lane_rates(axpy(s, k1, h * 0.5), t2, u, P, d, j)
-            if EULER_TRIG:
-                t3, w3 = stage_trig(t, k2, h * 0.5)
-            else:
-                t3, w3 = t, 0.0
+            t3, w3 = lane_stage_trig(t, k2, h * 0.5)
             k3 = lane_rates(axpy(s, k2, h * 0.5), t3, u, P, d, j)
-            if EULER_TRIG:
-                t4, w4 = stage_trig(t, k3, h * 1.0)
-            else:
-                t4, w4 = t, 0.0
+            t4, w4 = lane_stage_trig(t, k3, h * 1.0)
             k4 = lane_rates(axpy(s, k3, h * 1.0), t4, u, P, d, j)
             put_state(XN, j, rk4_sum(s, k1, k2, k3, k4, h))
             if EULER_TRIG:

@@ -43,7 +43,7 @@ from ..params import vehicle_params
 from ..scenario.build import Scenario
 from ..scenario.estimator import estimate_columns
 from ..scenario.faults import rotor_losses
-from ..scenario.signals import sample_channels
+from ..scenario.signals import sample_channel_rates, sample_channels
 from .memory import zeros_large
 from .outputs import Outputs
 
@@ -95,18 +95,13 @@ def reference_channels(scenario: Scenario, t: np.ndarray) -> np.ndarray:
         refs[:, R_RATE + 1] = traj.vel_w[:, 1]
         refs[:, R_RATE + 2] = traj.yaw_rate
         refs[:, R_RATE + 3] = traj.vel_w[:, 2]
-    else:  # each column written once, straight into the (fresh, zero) array
-        for k, (signal, rate) in enumerate(zip(scenario.commands, scenario.command_rates, strict=True)):
-            if signal is not None:
-                refs[:, k] = signal.sample(t)
+    else:  # written straight into the (fresh, zero) array
+        commands = list(scenario.commands)
+        sample_channels(commands, t, out=refs[:, :4])
+        sample_channel_rates(commands, t, out=refs[:, R_RATE : R_RATE + 4])
+        for k, rate in enumerate(scenario.command_rates):
             if rate is not None:
-                derivative = rate.sample(t)
-            elif signal is not None:
-                derivative = signal.rate(t)
-            else:
-                continue
-            if derivative.any():
-                refs[:, R_RATE + k] = derivative
+                refs[:, R_RATE + k] = rate.sample(t)
     return refs
 
 
