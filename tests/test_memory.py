@@ -3,6 +3,7 @@ outputs allocated from them."""
 
 from __future__ import annotations
 
+import gc
 import itertools
 
 import numpy as np
@@ -57,6 +58,57 @@ def test_two_large_arrays_do_not_share_memory():
     b[...] = 2.0
     assert not np.shares_memory(a, b)
     assert np.all(a == 1.0) and np.all(b == 2.0)
+
+
+def _huge_pages() -> bool:
+    import mmap
+
+    return hasattr(mmap, "MADV_HUGEPAGE") and empty_large((MIN_HUGE_BYTES,), np.uint8).ctypes.data % (
+        HUGE_PAGE_BYTES) == 0  # fmt: skip
+
+
+def test_a_freed_large_array_s_pages_serve_the_next_one_of_its_size():
+    """The next array of the same size gets the freed one's mapping (no fresh pages to find and
+    zero); an array of another size does not."""
+    if not _huge_pages():
+        pytest.skip("no huge pages here: large arrays are plain np.empty")
+    gc.collect()
+    a = empty_large((HUGE_PAGE_BYTES // 8 + 5,))
+    where = a.ctypes.data
+    a[...] = 4.0
+    del a
+    b = empty_large((HUGE_PAGE_BYTES // 8 + 9,))  # the same two huge pages
+    assert b.ctypes.data == where
+    c = empty_large((3 * HUGE_PAGE_BYTES // 8,))  # three: a fresh mapping
+    assert not np.shares_memory(b, c)
+
+
+def test_a_mapping_is_not_reused_while_any_view_of_its_array_lives():
+    gc.collect()
+    a = empty_large((HUGE_PAGE_BYTES // 8,))
+    tail = a[100:].reshape(-1, 4)[::2]
+    tail[...] = 9.0
+    del a
+    gc.collect()
+    b = empty_large((HUGE_PAGE_BYTES // 8,))
+    b[...] = 1.0
+    assert not np.shares_memory(b, tail)
+    assert np.all(tail == 9.0)
+
+
+def test_the_kept_mappings_stay_within_their_bound():
+    from rotorlab.sim import memory
+
+    gc.collect()
+    n = memory.POOL_BYTES // (4 * HUGE_PAGE_BYTES) + 3  # of 6 MiB each: more than the bound holds
+    arrays = [empty_large((3 * HUGE_PAGE_BYTES // 8,)) for _ in range(n)]
+    del arrays
+    gc.collect()
+    assert sum(span for span, _ in memory._pool) <= memory.POOL_BYTES
+    huge = empty_large((memory.POOL_BYTES // 8 + 1,))  # larger than the bound: never kept
+    del huge
+    gc.collect()
+    assert all(span <= memory.POOL_BYTES for span, _ in memory._pool)
 
 
 shapes = st.lists(st.tuples(st.integers(0, 3), st.integers(0, 700), st.integers(0, 13)), min_size=1,

@@ -192,6 +192,41 @@ def test_ctrl_c_mid_flight_writes_the_rows_flown(tmp_path: Path) -> None:
     assert 1 <= len(rows) < 20001 and np.all(np.isfinite(rows)), len(rows)
 
 
+def test_a_short_flight_is_flown_on_the_calling_thread_and_a_ctrl_c_in_it_keeps_every_row(
+        tmp_path: Path) -> None:  # fmt: skip
+    """A flight of one slice and few steps is flown on the calling thread (no worker is asked
+    for it); a Ctrl-C that arrives while it flies is raised as it returns, and the run
+    still ends as an interruption holding every row (all of them flown)."""
+    from rotorlab.scenario.build import load_scenario
+    from rotorlab.sim import codegen, threads
+    from rotorlab.sim import simulate as sim
+
+    scenario = load_scenario(_scenario(tmp_path))
+    assert scenario.n_steps <= threads.INLINE_VEHICLE_STEPS
+    whole = sim.simulate(scenario)  # compiles the shape
+    real = codegen.kernel_module(*scenario.kernel_shape)
+
+    class CtrlCAsItEnds:
+        LANES = real.LANES
+
+        @staticmethod
+        def run(*args):
+            real.run(*args)
+            raise KeyboardInterrupt  # as a Ctrl-C pressed meanwhile is raised when it returns
+
+    def no_worker(k: int):
+        raise AssertionError("a short flight asked for a worker thread")
+
+    with mock.patch.object(threads, "_pool", no_worker):
+        assert np.array_equal(sim.simulate(scenario).state, whole.state)
+        with mock.patch.object(codegen, "kernel_module", lambda *shape: CtrlCAsItEnds):
+            with pytest.raises(sim.Interrupted) as stop:
+                sim.simulate(scenario)
+    result = stop.value.result
+    assert result is not None and len(result.t) == scenario.n_steps + 1
+    assert np.array_equal(result.state, whole.state) and np.array_equal(result.rotor_speed, whole.rotor_speed)
+
+
 def test_a_writer_refused_before_the_holder_wrote_its_name_waits_for_it(tmp_path: Path) -> None:
     """The holder writes who it is just after taking the lock: a writer refused in between
     reads it again rather than answering 'another rotorlab process'."""

@@ -1,4 +1,4 @@
-"""Fresh arrays of 1 MiB and more, in memory Linux may back with 2 MiB pages.
+"""Arrays of 1 MiB and more, in memory Linux may back with 2 MiB pages, reused from flight to flight.
 
 The first write to each 4 KiB page of a freshly allocated array is a page fault: the
 kernel stops the program, finds and zeroes a page and maps it. A flight's outputs and
@@ -19,10 +19,19 @@ for arrays of 4 MiB and more, without rounding up; this extends it to the sizes 
 flight's outputs have. Where the system offers no huge pages (another OS, transparent huge
 pages off) the arrays are plain ``np.empty``.
 
+A mapping whose arrays have all been freed is kept for the next array of the same size (up to
+:data:`POOL_BYTES` of them in all, the most recently freed first): a program that flies one
+scenario after another reuses its last flight's pages, which are mapped already, instead of
+having the system find and zero fresh ones for every flight. A reused mapping holds whatever
+its last arrays held: :func:`empty_large` hands it out as it is (an uninitialised array, as
+``np.empty`` gives), :func:`zeros_large` zeroes it first. The demo's ``simulate()`` in a loop
+took three faults a call before, three fresh huge pages (the first write to one cost about
+0.13 ms on the development machine), and takes none.
+
 tracemalloc sees numpy's buffers (numpy registers them) but not a mapping of our own: while
-it is tracing (its module imported and started), each block is registered with it as numpy's
-would be, and unregistered when the block is freed, so that a memory measurement of a flight
-still counts its outputs.
+it is tracing (its module imported and started), each array's block is registered with it as
+numpy's would be while the array lives, and unregistered when the array is freed, so that a
+memory measurement of a flight still counts its outputs.
 """
 
 from __future__ import annotations
@@ -30,6 +39,7 @@ from __future__ import annotations
 import math
 import mmap
 import sys
+import threading
 import weakref
 
 import numpy as np
@@ -40,6 +50,10 @@ HUGE_PAGE_BYTES = 1 << 21
 #: huge page would more than double their memory)
 MIN_HUGE_BYTES = HUGE_PAGE_BYTES // 2
 
+#: the most memory [bytes] the mappings kept for reuse may hold together (a mapping larger than
+#: this is never kept)
+POOL_BYTES = 32 << 20
+
 _ADVICE = getattr(mmap, "MADV_HUGEPAGE", None)
 _FLAGS = getattr(mmap, "MAP_PRIVATE", 0) | getattr(mmap, "MAP_ANONYMOUS", 0)
 
@@ -48,55 +62,93 @@ def empty_large(shape: tuple[int, ...], dtype: type | np.dtype = np.float64) -> 
     """An uninitialised C-contiguous array of ``shape`` and ``dtype``; from whole huge pages
     where it takes at least MIN_HUGE_BYTES and the system has them."""
     dt = np.dtype(dtype)
-    a = _mapped(shape, dt)
-    return np.empty(shape, dtype=dt) if a is None else a
+    got = _mapped(shape, dt)
+    return np.empty(shape, dtype=dt) if got is None else got[0]
 
 
 def zeros_large(shape: tuple[int, ...], dtype: type | np.dtype = np.float64) -> np.ndarray:
     """A zero-filled array as :func:`empty_large` gives. A fresh anonymous mapping is zero
-    already (the system zeroes each page as it first maps it), so it is not written here;
-    below MIN_HUGE_BYTES, or without huge pages, it is ``np.zeros``."""
+    already (the system zeroes each page as it first maps it), so only a reused one is written
+    here; below MIN_HUGE_BYTES, or without huge pages, it is ``np.zeros``."""
     dt = np.dtype(dtype)
-    a = _mapped(shape, dt)
-    return np.zeros(shape, dtype=dt) if a is None else a
+    got = _mapped(shape, dt)
+    if got is None:
+        return np.zeros(shape, dtype=dt)
+    a, fresh = got
+    if not fresh:
+        a[...] = 0
+    return a
 
 
-def _mapped(shape: tuple[int, ...], dt: np.dtype) -> np.ndarray | None:
-    """An array of ``shape`` and ``dt`` in a fresh anonymous mapping advised as huge pages
-    over whole 2 MiB stretches, or None where it is too small or the system cannot."""
+#: mappings whose arrays have all been freed, (span [bytes], mapping), the most recent last
+_pool: list[tuple[int, mmap.mmap]] = []
+#: reentrant: a mapping may come back (its last array collected) while this thread takes one
+_pool_lock = threading.RLock()
+
+
+def _take(span: int) -> mmap.mmap | None:
+    """A kept mapping of ``span`` bytes of huge pages (the most recently freed), or None."""
+    with _pool_lock:
+        for i in range(len(_pool) - 1, -1, -1):
+            if _pool[i][0] == span:
+                return _pool.pop(i)[1]
+    return None
+
+
+def _give_back(block: mmap.mmap, span: int) -> None:
+    """Keep ``block`` (its arrays all freed) for reuse while the kept ones stay within POOL_BYTES;
+    else let it go (unmapped when the last reference to it goes)."""
+    with _pool_lock:
+        if sum(s for s, _ in _pool) + span <= POOL_BYTES:
+            _pool.append((span, block))
+
+
+def _mapped(shape: tuple[int, ...], dt: np.dtype) -> tuple[np.ndarray, bool] | None:
+    """An array of ``shape`` and ``dt`` over whole 2 MiB stretches of an anonymous mapping advised
+    as huge pages, and whether the mapping is fresh (zero) rather than reused; None where it is
+    too small or the system cannot. The mapping is kept for reuse when ``raw``, the array over
+    all of it, is freed: every array cut from it holds ``raw`` as its base (numpy takes a view's
+    base back to the first array whose own base is not an array), so that is when the last of
+    them goes."""
     nbytes = math.prod(shape) * dt.itemsize
     if nbytes < MIN_HUGE_BYTES or _ADVICE is None or not _FLAGS:
         return None
     span = -(-nbytes // HUGE_PAGE_BYTES) * HUGE_PAGE_BYTES
-    try:
-        block = mmap.mmap(-1, span + HUGE_PAGE_BYTES, flags=_FLAGS)
-    except OSError:
-        return None
+    block = _take(span)
+    fresh = block is None
+    if fresh:
+        try:
+            block = mmap.mmap(-1, span + HUGE_PAGE_BYTES, flags=_FLAGS)
+        except OSError:
+            return None
     raw = np.frombuffer(block, dtype=np.uint8)  # the array keeps the mapping alive
     start = -raw.ctypes.data % HUGE_PAGE_BYTES
-    try:
-        block.madvise(_ADVICE, start, span)
-    except OSError:
-        pass  # a kernel without transparent huge pages: small pages, as np.empty would have
+    if fresh:
+        try:
+            block.madvise(_ADVICE, start, span)
+        except OSError:
+            pass  # a kernel without transparent huge pages: small pages, as np.empty would have
+    if span <= POOL_BYTES:
+        weakref.finalize(raw, _give_back, block, span).atexit = False
     tracing = sys.modules.get("tracemalloc")
     if tracing is not None and tracing.is_tracing():
-        _trace(block, raw.ctypes.data + start, nbytes)
-    return raw[start : start + nbytes].view(dt).reshape(shape)
+        _trace(raw, raw.ctypes.data + start, nbytes)
+    return raw[start : start + nbytes].view(dt).reshape(shape), fresh
 
 
 #: the tracemalloc domain numpy registers its buffers under (NPY_TRACE_DOMAIN)
 NUMPY_TRACE_DOMAIN = 389047
 
 
-def _trace(block: mmap.mmap, address: int, nbytes: int) -> None:
-    """Register ``nbytes`` at ``address`` with tracemalloc until ``block`` is freed."""
+def _trace(owner: np.ndarray, address: int, nbytes: int) -> None:
+    """Register ``nbytes`` at ``address`` with tracemalloc until ``owner`` is freed."""
     import ctypes
 
     api = ctypes.pythonapi
     api.PyTraceMalloc_Track.argtypes = (ctypes.c_uint, ctypes.c_size_t, ctypes.c_size_t)
     api.PyTraceMalloc_Untrack.argtypes = (ctypes.c_uint, ctypes.c_size_t)
     if api.PyTraceMalloc_Track(NUMPY_TRACE_DOMAIN, address, nbytes) == 0:
-        weakref.finalize(block, api.PyTraceMalloc_Untrack, NUMPY_TRACE_DOMAIN, address)
+        weakref.finalize(owner, api.PyTraceMalloc_Untrack, NUMPY_TRACE_DOMAIN, address)
 
 
 def carve(block_shapes: dict[str, tuple[tuple[int, ...], type | np.dtype]]) -> dict[str, np.ndarray]:

@@ -19,6 +19,12 @@ import numpy as np
 from ..layout import NI
 from .outputs import Outputs, SensorInputs, no_sensors
 
+#: a flight of one slice and at most this many vehicle-steps (a tenth of a second or so) is
+#: flown on the calling thread: handing it to a worker and waiting for it cost a 1-step
+#: flight 70-90 of its 80-100 us, and the demo's 10 s flight some 0.1-0.3 ms; a Ctrl-C
+#: meanwhile waits for it to end
+INLINE_VEHICLE_STEPS = 200_000
+
 _pools: dict[int, ThreadPoolExecutor] = {}
 _pools_lock = threading.Lock()
 
@@ -67,6 +73,8 @@ def fly(kernel: ModuleType, x0: np.ndarray, params: np.ndarray, gains: np.ndarra
     The calling thread only waits, so that Ctrl-C reaches it at once: on KeyboardInterrupt
     (or any exception) it raises the kernel's stop flag, the flights end within a few
     hundred steps with status 'interrupted' and their rows so far, and the exception goes on.
+    A short flight of one slice (:data:`INLINE_VEHICLE_STEPS`) is flown on the calling thread
+    instead: a Ctrl-C during it is raised when it ends, its outputs whole.
     """
     sens = no_sensors() if sens is None else sens
     integ0 = np.zeros((1, NI)) if integ0 is None else np.ascontiguousarray(integ0, dtype=float)
@@ -75,6 +83,11 @@ def fly(kernel: ModuleType, x0: np.ndarray, params: np.ndarray, gains: np.ndarra
     k = max(1, min(threads or worker_count(), n_blocks))
     args = (dt, n_steps, ctrl_every, record_every)
     stop = np.zeros(1, dtype=np.int64)
+    if k == 1 and n * n_steps <= INLINE_VEHICLE_STEPS:
+        # a short flight on one thread: flown here (a Ctrl-C meanwhile is raised as it returns,
+        # its outputs whole)
+        kernel.run(x0, integ0, params, gains, refs, dist, *args, out, stop, sens)
+        return
     per = -(-n_blocks // k) * kernel.LANES
     bounds = [(lo, min(lo + per, n)) for lo in range(0, n, per)]
 
