@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from rotorlab.scenario.build import parse_scenario
 from rotorlab.sim.pack import prepare, result_from_outputs
@@ -113,3 +115,38 @@ def test_an_adaptive_run_in_a_batch_is_flown_by_the_adaptive_integrator() -> Non
     (flown,) = got[(1,)]
     _assert_same(flown, simulate(adaptive))
     _assert_same(result_from_outputs(fixed, got[(0, 2)], 1), simulate(fixed))
+
+
+@settings(max_examples=200, deadline=None)
+@given(n=st.integers(0, 5000), lanes=st.sampled_from([1, 4, 16, 32, 64]), k=st.integers(1, 64))
+def test_slices_cover_the_batch_in_order_each_a_fair_share(n, lanes, k):
+    """One slice a thread (at most one per block), contiguous and in order; every slice but the
+    last a whole number of SLICE_LANES groups, none more than its share and one group."""
+    from rotorlab.sim.threads import SLICE_LANES, slices
+
+    bounds = slices(n, lanes, k)
+    assert bounds[0][0] == 0 and bounds[-1][1] == n
+    assert all(a[1] == b[0] for a, b in zip(bounds, bounds[1:], strict=False))
+    assert 1 <= len(bounds) <= max(1, min(k, -(-n // lanes)))
+    sizes = [hi - lo for lo, hi in bounds]
+    assert all(s % SLICE_LANES == 0 for s in sizes[:-1]) and all(s > 0 for s in sizes[:-1])
+    share = -(-n // len(bounds)) if n else 0
+    assert max(sizes) <= share + SLICE_LANES - 1 or max(sizes) == SLICE_LANES
+
+
+@pytest.mark.parametrize("n, workers", [(40, 2), (70, 3)])
+def test_a_batch_split_inside_a_block_flies_as_its_runs_one_by_one(n, workers):
+    """Slices that end inside a block of lanes (24 + 16 of 40 vehicles on two threads, 24 + 24 + 22
+    of 70 on three): every run as flown alone."""
+    from unittest import mock
+
+    from rotorlab.sim import threads
+
+    scenarios = [_pid(commands={"phi_deg": {"kind": "step", "time_s": 0.1, "final": -10.0 + 0.5 * i}},
+                      initial={"z_m": 0.01 * i}, duration_s=0.5) for i in range(n)]  # fmt: skip
+    with mock.patch.object(threads, "worker_count", lambda: workers):
+        assert [hi - lo for lo, hi in threads.slices(n, 32)] == ([24, 16] if n == 40 else [24, 24, 22])
+        batch = _fly_batch(scenarios)
+    for i in (0, 23, 24, n - 1):
+        _assert_same(batch[i], simulate(scenarios[i]))
+    assert not np.array_equal(batch[23].state, batch[24].state)

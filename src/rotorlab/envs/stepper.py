@@ -1,6 +1,6 @@
 """One env step of a whole batch: a single call of the flight shape's kernel over all N
-environments, on a pool of threads kept for the batch's life (each a slice of whole
-blocks), into outputs allocated once (without rows: the kernel records nothing, the step
+environments, on a pool of threads kept for the batch's life (each a slice of the batch,
+rotorlab.sim.threads.slices), into outputs allocated once (without rows: the kernel records nothing, the step
 keeps only where the flights end)."""
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from types import ModuleType
 import numpy as np
 
 from ..sim.outputs import Outputs, SensorInputs, allocate_outputs, no_sensors
-from ..sim.threads import sens_rows, worker_count
+from ..sim.threads import sens_rows, slices
 
 
 class Stepper:
@@ -27,10 +27,7 @@ class Stepper:
         self.out = allocate_outputs(n, 0, n_steps) if out is None else out
         self.stop = np.zeros(1, dtype=np.int64)
         self.sens = no_sensors()
-        n_blocks = -(-n // kernel.LANES)
-        k = max(1, min(threads or worker_count(), n_blocks))
-        per = -(-n_blocks // k) * kernel.LANES
-        self.bounds = [(lo, min(lo + per, n)) for lo in range(0, n, per)]
+        self.bounds = slices(n, kernel.LANES, threads)
         self.parts = [Outputs(*(a[lo:hi] for a in self.out)) for lo, hi in self.bounds]
         self.pool = ThreadPoolExecutor(max_workers=len(self.bounds)) if len(self.bounds) > 1 else None
 

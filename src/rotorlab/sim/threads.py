@@ -1,5 +1,6 @@
-"""A batch over the cores: slices of whole blocks, one per thread, through a kernel's
-``run`` (compiled with ``nogil``, so the threads run at once).
+"""A batch over the cores: slices of the batch, one per thread, through a kernel's ``run``
+(compiled with ``nogil``, so the threads run at once). The slices are as even as whole groups
+of :data:`SLICE_LANES` vehicles allow (each thread flies its slice block after block).
 
 numba's own ``parallel=True`` would do the same, but compiling its parallel loop doubled
 the time of a kernel's first compilation (measured: 8.6 s against 4.5 s for the demo's
@@ -25,6 +26,12 @@ from .outputs import Outputs, SensorInputs, no_sensors
 #: meanwhile waits for it to end
 INLINE_VEHICLE_STEPS = 200_000
 
+#: the vehicles of every slice but the last are a multiple of this: the doubles of the widest
+#: SIMD vector (AVX-512), so that only the batch's own end leaves lanes to scalar code. Slices
+#: of whole blocks of 32 left a batch of 100 on two threads 64 vehicles and 36 (and one of 33,
+#: 32 and 1); now they get 56 and 44 (24 and 9)
+SLICE_LANES = 8
+
 _pools: dict[int, ThreadPoolExecutor] = {}
 _pools_lock = threading.Lock()
 
@@ -49,6 +56,16 @@ def worker_count() -> int:
     return max(1, min(n, int(cap))) if cap and cap.isdigit() else max(1, n)
 
 
+def slices(n: int, lanes: int, threads: int | None = None) -> list[tuple[int, int]]:
+    """The vehicle ranges (lo, hi) a batch of n is flown in, one a thread: as many as ``threads``
+    (default :func:`worker_count`) but at most one per block of ``lanes``, as even as whole
+    groups of SLICE_LANES allow."""
+    n_blocks = -(-n // lanes)
+    k = max(1, min(threads or worker_count(), n_blocks))
+    per = max(SLICE_LANES, -(-n // (k * SLICE_LANES)) * SLICE_LANES)
+    return [(lo, min(lo + per, n)) for lo in range(0, n, per)] or [(0, 0)]
+
+
 def _rows(a: np.ndarray, lo: int, hi: int) -> np.ndarray:
     """Rows lo..hi of a per-vehicle array, or the array itself when it is shared (1 row)."""
     return a if a.shape[0] == 1 else a[lo:hi]
@@ -66,7 +83,7 @@ def fly(kernel: ModuleType, x0: np.ndarray, params: np.ndarray, gains: np.ndarra
         threads: int | None = None, sens: SensorInputs | None = None,
         integ0: np.ndarray | None = None) -> None:  # fmt: skip
     """Fly the batch (arguments of the kernel's ``run``) on ``threads`` threads (default:
-    :func:`worker_count`), each a slice of whole blocks; ``sens``: the sensor inputs (None:
+    :func:`worker_count`), each a slice of it (:func:`slices`); ``sens``: the sensor inputs (None:
     no sensors); ``integ0`` (N or 1, NI): the controller states to start from (None: zeros,
     a new flight).
 
@@ -79,17 +96,14 @@ def fly(kernel: ModuleType, x0: np.ndarray, params: np.ndarray, gains: np.ndarra
     sens = no_sensors() if sens is None else sens
     integ0 = np.zeros((1, NI)) if integ0 is None else np.ascontiguousarray(integ0, dtype=float)
     n = x0.shape[0]
-    n_blocks = -(-n // kernel.LANES)
-    k = max(1, min(threads or worker_count(), n_blocks))
     args = (dt, n_steps, ctrl_every, record_every)
     stop = np.zeros(1, dtype=np.int64)
-    if k == 1 and n * n_steps <= INLINE_VEHICLE_STEPS:
+    bounds = slices(n, kernel.LANES, threads)
+    if len(bounds) == 1 and n * n_steps <= INLINE_VEHICLE_STEPS:
         # a short flight on one thread: flown here (a Ctrl-C meanwhile is raised as it returns,
         # its outputs whole)
         kernel.run(x0, integ0, params, gains, refs, dist, *args, out, stop, sens)
         return
-    per = -(-n_blocks // k) * kernel.LANES
-    bounds = [(lo, min(lo + per, n)) for lo in range(0, n, per)]
 
     done = [threading.Event() for _ in bounds]
 
