@@ -1,7 +1,7 @@
 """One env step of a whole batch: a single call of the flight shape's kernel over all N
-environments, on a pool of threads kept for the batch's life (each a slice of the batch,
-rotorlab.sim.threads.slices), into outputs allocated once (without rows: the kernel records nothing, the step
-keeps only where the flights end)."""
+environments, on a pool of threads kept for the batch's life (each a slice of the batch:
+rotorlab.sim.threads.slices), into outputs allocated once (without rows: the kernel records
+nothing, the step keeps only where the flights end)."""
 
 from __future__ import annotations
 
