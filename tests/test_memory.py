@@ -70,9 +70,12 @@ def _huge_pages() -> bool:
 def test_a_freed_large_array_s_pages_serve_the_next_one_of_its_size():
     """The next array of the same size gets the freed one's mapping (no fresh pages to find and
     zero); an array of another size does not."""
+    from rotorlab.sim import memory
+
     if not _huge_pages():
         pytest.skip("no huge pages here: large arrays are plain np.empty")
     gc.collect()
+    memory._pool.clear()  # room to keep the mapping whatever earlier tests left there
     a = empty_large((HUGE_PAGE_BYTES // 8 + 5,))
     where = a.ctypes.data
     a[...] = 4.0
