@@ -71,6 +71,10 @@ def euler_trig(s):
     return sf, cf, st, ct, sp, cp
 
 
+#: the trigonometry argument of a model that reads no Euler angles (its lane_derivative_trig's t)
+NO_TRIG = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+
 @inline
 def stage_trig(t, k, a):
     """The Euler angles' trigonometry (as :func:`euler_trig`) of an RK4 stage s + a k, from t,

@@ -9,7 +9,7 @@ plus the drag of lecture eq 52 (corrected) and disturbances taken in world axes
 from __future__ import annotations
 
 from ..layout import D_FORCE_B, D_FORCE_W, D_WIND_W, P_DRAG, P_G, P_INV_MASS, S_ATT, S_VEL
-from .common import inline, rotor_wrench
+from .common import NO_TRIG, inline, rotor_wrench
 from .coordinates import canonical_lanes, canonical_of, project_lanes, status_lanes
 from .jit import block_jit
 from .lane import dist_of, put_state, speeds_of, state_of
@@ -20,8 +20,9 @@ EULER_TRIG = False
 
 
 @inline
-def lane_derivative(s, u, P, d, j):
-    """dX/dt (NX-tuple) of one lane (arguments as rotorlab.dynamics.body.lane_derivative)."""
+def lane_derivative_trig(s, t, u, P, d, j):
+    """dX/dt (NX-tuple) of one lane (arguments as rotorlab.dynamics.body.lane_derivative_trig;
+    this model reads no Euler angles, and t is not used)."""
     inv_m = P[P_INV_MASS, j]
     g = P[P_G, j]
     U1, U2, U3, U4, _ = rotor_wrench(s, P, d, j)
@@ -37,13 +38,6 @@ def lane_derivative(s, u, P, d, j):
 
 
 @inline
-def lane_derivative_trig(s, t, u, P, d, j):
-    """:func:`lane_derivative`; this model reads no Euler angles, and t (rotorlab.dynamics.body.
-    lane_derivative_trig) is not used."""
-    return lane_derivative(s, u, P, d, j)
-
-
-@inline
 def lane_canonical(s):
     """The canonical 12-state (tuple) of one lane's state s (NX-tuple)."""
     return canonical_of(s, False, True, True)
@@ -53,7 +47,7 @@ def lane_canonical(s):
 def derivative(X, U, P, D, OUT):
     """dX/dt of a block (arguments as rotorlab.dynamics.body.derivative)."""
     for j in range(X.shape[1]):
-        put_state(OUT, j, lane_derivative(state_of(X, j), speeds_of(U, j), P, dist_of(D, j), j))
+        put_state(OUT, j, lane_derivative_trig(state_of(X, j), NO_TRIG, speeds_of(U, j), P, dist_of(D, j), j))
 
 
 @block_jit

@@ -59,13 +59,6 @@ def lane_derivative_trig(s, t, u, P, d, j):
 
 
 @inline
-def lane_derivative(s, u, P, d, j):
-    """dX/dt (NX-tuple) of one lane (arguments as rotorlab.dynamics.body.lane_derivative_trig,
-    without t)."""
-    return lane_derivative_trig(s, euler_trig(s), u, P, d, j)
-
-
-@inline
 def lane_canonical(s):
     """The canonical 12-state (tuple) of one lane's state s (NX-tuple)."""
     return canonical_of(s, False, True, False)
@@ -75,7 +68,8 @@ def lane_canonical(s):
 def derivative(X, U, P, D, OUT):
     """dX/dt of a block (arguments as rotorlab.dynamics.body.derivative)."""
     for j in range(X.shape[1]):
-        put_state(OUT, j, lane_derivative(state_of(X, j), speeds_of(U, j), P, dist_of(D, j), j))
+        s = state_of(X, j)
+        put_state(OUT, j, lane_derivative_trig(s, euler_trig(s), speeds_of(U, j), P, dist_of(D, j), j))
 
 
 @block_jit

@@ -2,7 +2,7 @@
 
 The fused integrator step (rotorlab.sim.kernel_template) loads lane j of a block once, keeps
 its state in registers through the four stages of RK4 and stores the result once; the
-models' lane derivatives (``lane_derivative`` of each model module) take and return these
+models' lane derivatives (``lane_derivative_trig`` of each model module) take and return these
 tuples. ``s`` an NX-tuple (the model's own coordinates, rotorlab.layout slots S_*), ``u`` the
 four rotor speed commands [rad/s], ``d`` an ND-tuple of disturbance columns (D_*).
 

@@ -7,7 +7,15 @@ lock; the kernel renormalises q after every step.
 from __future__ import annotations
 
 from ..layout import S_ATT, S_RATE
-from .common import body_frame_translation, body_rate_dot, inline, motor_lag, quaternion_entries, rotor_wrench
+from .common import (
+    NO_TRIG,
+    body_frame_translation,
+    body_rate_dot,
+    inline,
+    motor_lag,
+    quaternion_entries,
+    rotor_wrench,
+)
 from .coordinates import canonical_lanes, canonical_of, project_lanes, status_lanes
 from .jit import block_jit
 from .lane import dist_of, put_state, speeds_of, state_of
@@ -17,8 +25,9 @@ EULER_TRIG = False
 
 
 @inline
-def lane_derivative(s, u, P, d, j):
-    """dX/dt (NX-tuple) of one lane (arguments as rotorlab.dynamics.body.lane_derivative)."""
+def lane_derivative_trig(s, t, u, P, d, j):
+    """dX/dt (NX-tuple) of one lane (arguments as rotorlab.dynamics.body.lane_derivative_trig;
+    this model reads no Euler angles, and t is not used)."""
     q0, q1, q2, q3 = s[S_ATT], s[S_ATT + 1], s[S_ATT + 2], s[S_ATT + 3]
     wx, wy, wz = s[S_RATE], s[S_RATE + 1], s[S_RATE + 2]
     R = quaternion_entries(q0, q1, q2, q3)
@@ -35,13 +44,6 @@ def lane_derivative(s, u, P, d, j):
 
 
 @inline
-def lane_derivative_trig(s, t, u, P, d, j):
-    """:func:`lane_derivative`; this model reads no Euler angles, and t (rotorlab.dynamics.body.
-    lane_derivative_trig) is not used."""
-    return lane_derivative(s, u, P, d, j)
-
-
-@inline
 def lane_canonical(s):
     """The canonical 12-state (tuple) of one lane's state s (NX-tuple)."""
     return canonical_of(s, True, False, False)
@@ -51,7 +53,7 @@ def lane_canonical(s):
 def derivative(X, U, P, D, OUT):
     """dX/dt of a block (arguments as rotorlab.dynamics.body.derivative)."""
     for j in range(X.shape[1]):
-        put_state(OUT, j, lane_derivative(state_of(X, j), speeds_of(U, j), P, dist_of(D, j), j))
+        put_state(OUT, j, lane_derivative_trig(state_of(X, j), NO_TRIG, speeds_of(U, j), P, dist_of(D, j), j))
 
 
 @block_jit

@@ -3,8 +3,8 @@ model or a motor is.
 
 Importing this module imports no compiled code: an entry names the module that holds
 the compiled block functions (a model's ``derivative``, ``to_canonical``, ``project``,
-``status``, and the lane forms the flight kernel inlines, ``lane_derivative_trig``,
-``lane_derivative`` and ``lane_canonical``, with ``EULER_TRIG``; a motor's
+``status``, and the lane forms the flight kernel inlines, ``lane_derivative_trig`` and
+``lane_canonical``, with ``EULER_TRIG``; a motor's
 ``rotor_speed``, ``state_of_speed``, ``lane_view`` and ``lane_rows``), which the simulator
 imports when it flies that shape.
 """

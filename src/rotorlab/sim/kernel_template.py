@@ -33,7 +33,7 @@ import numpy as np
 from numba import njit
 
 from rotorlab.dynamics import actuation as _actuation
-from rotorlab.dynamics.common import euler_trig, inline, stage_trig
+from rotorlab.dynamics.common import NO_TRIG, euler_trig, inline, stage_trig
 from rotorlab.dynamics.jit import block_jit, lane_step
 from rotorlab.dynamics.lane import add_body_wrench, axpy, dist_of, put_state, rk4_sum, speeds_of, state_of
 from rotorlab.dynamics.rotor_aero import ground_gain
@@ -137,7 +137,7 @@ else:
     @inline
     def lane_trig(s):
         """Nothing to compute: this model reads no Euler angles."""
-        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+        return NO_TRIG
 
     @inline
     def lane_stage_trig(t, k, a):

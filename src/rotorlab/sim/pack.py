@@ -95,7 +95,7 @@ def reference_channels(scenario: Scenario, t: np.ndarray) -> np.ndarray:
         refs[:, R_RATE + 1] = traj.vel_w[:, 1]
         refs[:, R_RATE + 2] = traj.yaw_rate
         refs[:, R_RATE + 3] = traj.vel_w[:, 2]
-    else:  # written straight into the (fresh, zero) array
+    else:  # written straight into the (zero) array
         commands = list(scenario.commands)
         sample_channels(commands, t, out=refs[:, :4])
         sample_channel_rates(commands, t, out=refs[:, R_RATE : R_RATE + 4])
